@@ -1,0 +1,172 @@
+//! Command-line interface (clap). The only module that knows about clap; it
+//! turns arguments into validated values, calls `commands::*`, and maps errors
+//! to exit codes: 2 for bad input, 1 for an internal failure.
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use crate::commands::dynamics::{BadInput, DynamicsArgs, PayloadBox};
+
+#[derive(Parser, Debug)]
+#[command(name = "postgrasp", version, about = "Which grasp is best for the motion after it? Post-grasp metrics (TOV, TME, TEM) on Baxter")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum OnOff {
+    On,
+    Off,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Arm {
+    Left,
+    Right,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Inverse dynamics, mass matrix, Jacobian and metrics for each row of a CSV of joint states.
+    Dynamics {
+        /// Robot description.
+        #[arg(long, default_value = "urdf/baxter.urdf")]
+        urdf: PathBuf,
+        /// Which arm: the chain is `base` -> `<arm>_gripper`.
+        #[arg(long, value_enum, default_value = "left")]
+        arm: Arm,
+        /// Frame for the pose, Jacobian, metrics and payload offset (default `<arm>_gripper`).
+        #[arg(long)]
+        frame: Option<String>,
+        /// Gravity (0, 0, -9.81) m/s² in the base frame, or none.
+        #[arg(long, value_enum, default_value = "on")]
+        gravity: OnOff,
+        /// Add the URDF joint damping `d·v` to the torques.
+        #[arg(long, value_enum, default_value = "off")]
+        damping: OnOff,
+        /// Payload mass (kg): a uniform box fixed to --frame.
+        #[arg(long)]
+        payload_mass: Option<f64>,
+        /// Payload box edge lengths LX,LY,LZ (m).
+        #[arg(long, value_delimiter = ',', num_args = 3)]
+        payload_box: Option<Vec<f64>>,
+        /// Payload centre in --frame, X,Y,Z (m).
+        #[arg(long, value_delimiter = ',', num_args = 3, allow_hyphen_values = true)]
+        payload_xyz: Option<Vec<f64>>,
+        /// Payload orientation in --frame, roll,pitch,yaw (rad; R = Rz·Ry·Rx).
+        #[arg(long, value_delimiter = ',', num_args = 3, allow_hyphen_values = true)]
+        payload_rpy: Option<Vec<f64>>,
+        /// Input CSV: header with q_<joint>, v_<joint>, a_<joint> (and optionally ux,uy,uz,wx,wy,wz).
+        #[arg(long)]
+        input: PathBuf,
+        /// Output CSV.
+        #[arg(long)]
+        output: PathBuf,
+    },
+    /// The paper's 3 tasks x 10 grasps (analytic metrics and simulation). Not yet implemented: prints what is.
+    Sweep,
+}
+
+fn arr3(v: Option<Vec<f64>>, default: [f64; 3]) -> [f64; 3] {
+    v.map_or(default, |v| [v[0], v[1], v[2]])
+}
+
+fn dynamics_args(cmd: Command) -> Result<DynamicsArgs, BadInput> {
+    let Command::Dynamics { urdf, arm, frame, gravity, damping, payload_mass, payload_box, payload_xyz, payload_rpy, input, output } = cmd else {
+        unreachable!("called with the dynamics command")
+    };
+    let any_payload_geometry = payload_box.is_some() || payload_xyz.is_some() || payload_rpy.is_some();
+    let payload = match (payload_mass, payload_box) {
+        (Some(mass), Some(size)) => {
+            let size = arr3(Some(size), [0.0; 3]);
+            if !mass.is_finite() || mass <= 0.0 {
+                return Err(BadInput(format!("--payload-mass must be positive and finite, got {mass}")));
+            }
+            if size.iter().any(|x| !x.is_finite() || *x <= 0.0) {
+                return Err(BadInput(format!("--payload-box sizes must be positive and finite, got {size:?}")));
+            }
+            let (xyz, rpy) = (arr3(payload_xyz, [0.0; 3]), arr3(payload_rpy, [0.0; 3]));
+            if xyz.iter().chain(&rpy).any(|x| !x.is_finite()) {
+                return Err(BadInput(format!("--payload-xyz {xyz:?} and --payload-rpy {rpy:?} must be finite")));
+            }
+            Some(PayloadBox { mass, size, xyz, rpy })
+        }
+        (Some(_), None) => return Err(BadInput("--payload-mass needs --payload-box LX,LY,LZ".into())),
+        (None, Some(_)) => return Err(BadInput("--payload-box needs --payload-mass".into())),
+        (None, None) if any_payload_geometry => return Err(BadInput("--payload-xyz/--payload-rpy need --payload-mass and --payload-box".into())),
+        (None, None) => None,
+    };
+    if input == output {
+        return Err(BadInput(format!("--input and --output are the same file {}", input.display())));
+    }
+    Ok(DynamicsArgs {
+        urdf,
+        arm: match arm {
+            Arm::Left => "left".into(),
+            Arm::Right => "right".into(),
+        },
+        frame,
+        gravity: gravity == OnOff::On,
+        damping: damping == OnOff::On,
+        payload,
+        input,
+        output,
+    })
+}
+
+fn execute(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        cmd @ Command::Dynamics { .. } => {
+            let args = dynamics_args(cmd)?;
+            let rows = crate::commands::dynamics::run(&args)?;
+            eprintln!("postgrasp dynamics: {rows} rows -> {}", args.output.display());
+        }
+        Command::Sweep => {
+            println!("postgrasp {}: the sweep (paper pipeline and simulation) is not implemented yet.", env!("CARGO_PKG_VERSION"));
+            println!("Implemented: the analytic core (URDF loading and validation, FK, Jacobians, RNEA, CRBA,");
+            println!("operational-space inertia, payloads, TOV/effort/effective-mass integrands) and `postgrasp dynamics`.");
+            println!("Try: postgrasp dynamics --help");
+        }
+    }
+    Ok(())
+}
+
+/// Exit code for an error: 2 when the user's input is at fault.
+fn exit_code(e: &anyhow::Error) -> i32 {
+    let input = e.chain().any(|c| c.is::<BadInput>() || c.is::<crate::error::Error>());
+    if input {
+        2
+    } else {
+        1
+    }
+}
+
+/// Run the CLI; returns the process exit code. Panics are caught and reported
+/// as internal errors (exit 1) without Rust's panic banner.
+pub fn main() -> i32 {
+    std::panic::set_hook(Box::new(|info| {
+        let msg = info.payload().downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| info.payload().downcast_ref::<String>().cloned()).unwrap_or_default();
+        let loc = info.location().map(|l| format!(" ({}:{})", l.file(), l.line())).unwrap_or_default();
+        eprintln!("postgrasp: internal error, please report it: {msg}{loc}");
+    }));
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() { 2 } else { 0 };
+        }
+    };
+    match std::panic::catch_unwind(|| execute(cli)) {
+        Ok(Ok(())) => 0,
+        Ok(Err(e)) => {
+            eprintln!("postgrasp: error: {e}");
+            for cause in e.chain().skip(1) {
+                eprintln!("  caused by: {cause}");
+            }
+            exit_code(&e)
+        }
+        Err(_) => 1,
+    }
+}

@@ -1,0 +1,3 @@
+//! What each CLI subcommand does, free of argument parsing (that is `cli.rs`).
+
+pub mod dynamics;

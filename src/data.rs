@@ -1,0 +1,46 @@
+//! [`Data`]: preallocated buffers the algorithms write into, one per chain and
+//! thread, so that a hot loop does not allocate (Pinocchio's `Data`). It holds
+//! no state an algorithm depends on: every public algorithm recomputes the
+//! kinematics it needs from the `q` it is given.
+
+use nalgebra::{DMatrix, DVector, Matrix6xX};
+
+use crate::model::Chain;
+use crate::spatial::{Force, Motion, Pose, SpatialInertia};
+
+#[derive(Clone, Debug)]
+pub struct Data {
+    /// Per body: `parent_from_body` at the last `q`.
+    pub parent_from_body: Vec<Pose>,
+    /// Per body: `base_from_body` at the last `q`.
+    pub base_from_body: Vec<Pose>,
+    /// Per body: spatial velocity, acceleration and force (body frame).
+    pub(crate) v: Vec<Motion>,
+    pub(crate) a: Vec<Motion>,
+    pub(crate) f: Vec<Force>,
+    pub(crate) composite: Vec<SpatialInertia>,
+    /// Output of `rnea` and friends (n).
+    pub tau: DVector<f64>,
+    /// Output of `crba` (n x n, both triangles filled).
+    pub mass_matrix: DMatrix<f64>,
+    /// Output of `frame_jacobian` (6 x n).
+    pub jacobian: Matrix6xX<f64>,
+}
+
+impl Data {
+    #[must_use]
+    pub fn new(chain: &Chain) -> Data {
+        let n = chain.nv();
+        Data {
+            parent_from_body: vec![Pose::identity(); n],
+            base_from_body: vec![Pose::identity(); n],
+            v: vec![Motion::ZERO; n],
+            a: vec![Motion::ZERO; n],
+            f: vec![Force::default(); n],
+            composite: vec![SpatialInertia::ZERO; n],
+            tau: DVector::zeros(n),
+            mass_matrix: DMatrix::zeros(n, n),
+            jacobian: Matrix6xX::zeros(n),
+        }
+    }
+}

@@ -1,0 +1,10 @@
+//! Rigid-body dynamics of a [`crate::model::Chain`]:
+//! `M(q)·a + C(q, v)·v + g(q) (+ D·v) = τ`.
+
+pub mod crba;
+pub mod op_space;
+pub mod rnea;
+
+pub use crba::crba;
+pub use op_space::{op_space_inertia, op_space_inertia_inverse};
+pub use rnea::{gravity_torques, nonlinear_effects, rnea};

@@ -1,0 +1,40 @@
+//! The library's error type. Every variant names where the problem is (file and
+//! line, link, joint, frame) and the offending value.
+
+use std::path::PathBuf;
+
+/// Errors from loading models and running the analytic core on bad input.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error("{path}: cannot read: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+
+    #[error("{path}:{line}:{column}: malformed XML: {message}")]
+    Xml { path: String, line: u32, column: u32, message: String },
+
+    #[error("{path}: not a valid URDF: {message}")]
+    Urdf { path: String, message: String },
+
+    #[error("{at}: link '{link}': {reason}")]
+    InvalidLink { at: String, link: String, reason: String },
+
+    #[error("{at}: joint '{joint}': {reason}")]
+    InvalidJoint { at: String, joint: String, reason: String },
+
+    #[error("{path}: invalid kinematic tree: {reason}")]
+    InvalidTree { path: String, reason: String },
+
+    #[error("{path}: no link or frame named '{name}'")]
+    UnknownFrame { path: String, name: String },
+
+    #[error("{path}: no joint named '{name}'")]
+    UnknownJoint { path: String, name: String },
+
+    #[error("{path}: cannot build the chain {base} -> {tip}: {reason}")]
+    InvalidChain { path: String, base: String, tip: String, reason: String },
+
+    #[error("payload: {reason}")]
+    InvalidPayload { reason: String },
+}
+
+pub type Result<T> = std::result::Result<T, Error>;

@@ -1,0 +1,43 @@
+//! Forward kinematics: `base_from_body_i = base_from_body_parent · parent_from_joint_i · Rot(axis_i, q_i)`.
+
+use nalgebra::Rotation3;
+use nalgebra::Unit;
+
+use crate::data::Data;
+use crate::model::Chain;
+use crate::spatial::Pose;
+
+/// Fill `data.parent_from_body` and `data.base_from_body` for configuration `q`.
+pub(crate) fn update_placements(chain: &Chain, data: &mut Data, q: &[f64]) {
+    assert_eq!(q.len(), chain.nv(), "q has {} entries, the chain has {} joints", q.len(), chain.nv());
+    for (i, body) in chain.bodies.iter().enumerate() {
+        let rot = Rotation3::from_axis_angle(&Unit::new_unchecked(body.axis), q[i]);
+        let parent_from_body = body.parent_from_joint * Pose::from_parts(nalgebra::Translation3::identity(), rot);
+        data.parent_from_body[i] = parent_from_body;
+        data.base_from_body[i] = match body.parent {
+            Some(p) => data.base_from_body[p] * parent_from_body,
+            None => parent_from_body,
+        };
+    }
+}
+
+/// Poses of every body in the base frame, `base_from_body[i]`, at `q`.
+pub fn forward_kinematics<'d>(chain: &Chain, data: &'d mut Data, q: &[f64]) -> &'d [Pose] {
+    update_placements(chain, data, q);
+    &data.base_from_body
+}
+
+/// Pose of frame `frame` (an index from [`Chain::frame_id`]) in the base frame at `q`.
+#[must_use]
+pub fn frame_placement(chain: &Chain, data: &mut Data, q: &[f64], frame: usize) -> Pose {
+    update_placements(chain, data, q);
+    placement_after_fk(chain, data, frame)
+}
+
+pub(crate) fn placement_after_fk(chain: &Chain, data: &Data, frame: usize) -> Pose {
+    let f = &chain.frames[frame];
+    match f.body {
+        Some(b) => data.base_from_body[b] * f.body_from_frame,
+        None => f.body_from_frame,
+    }
+}

@@ -1,0 +1,7 @@
+//! Forward kinematics and Jacobians.
+
+pub mod fk;
+pub mod jacobian;
+
+pub use fk::{forward_kinematics, frame_placement};
+pub use jacobian::{frame_jacobian, ReferenceFrame};

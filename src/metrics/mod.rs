@@ -1,0 +1,8 @@
+//! The paper's post-grasp metrics, pointwise ([`pointwise`]) and bundled per
+//! waypoint ([`bundle`]).
+
+pub mod bundle;
+pub mod pointwise;
+
+pub use bundle::{waypoint_bundle, WaypointMetrics};
+pub use pointwise::{effective_mass, tov_a2};

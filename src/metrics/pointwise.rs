@@ -1,0 +1,89 @@
+//! Pointwise integrands of the paper's metrics at one configuration.
+//!
+//! `u` is a unit twist direction `[v; ω]` at the grasp frame's origin; `J` is
+//! the grasp frame's Jacobian with the same point and basis as `u` (postgrasp
+//! uses LOCAL_WORLD_ALIGNED). Both quantities are invariant to the basis
+//! (LOCAL gives the same numbers with `u` rotated), not to the reference point.
+
+use nalgebra::{Cholesky, Matrix6, Matrix6xX, Vector6, SVD};
+
+/// Squared radius of the velocity-manipulability ellipsoid `uᵀ(JJᵀ)⁻¹u = 1`
+/// along `u`: `a² = 1 / (uᵀ (J Jᵀ)⁻¹ u)` (Ghalamzan et al. 2016; the paper's
+/// TOV integrand, eq. ellips_task). `u` need not be normalised here; the
+/// result is for `u/|u|`.
+///
+/// Near a singularity `a² → 0` along directions the arm cannot move in. When
+/// `J Jᵀ` is numerically singular (Cholesky fails), `a²` is computed from the
+/// SVD `J = U Σ Vᵀ` as `1 / Σ_k (U_kᵀ u)² / σ_k²`, and is exactly 0 when `u`
+/// has a component (above 1e-12 relative) along a direction with
+/// `σ_k ≤ 1e-12·σ_max`. Never NaN for finite input; 0 for `u = 0`.
+#[must_use]
+pub fn tov_a2(jac: &Matrix6xX<f64>, u: &Vector6<f64>) -> f64 {
+    let norm = u.norm();
+    if norm == 0.0 || !norm.is_finite() {
+        return 0.0;
+    }
+    let u = u / norm;
+    let jjt: Matrix6<f64> = jac * jac.transpose();
+    if let Some(chol) = Cholesky::new(jjt) {
+        let d = u.dot(&chol.solve(&u));
+        if d.is_finite() && d > 0.0 {
+            return 1.0 / d;
+        }
+    }
+    tov_a2_svd(jac, &u)
+}
+
+/// `a²` from the SVD of `J` (the fallback of [`tov_a2`], and an independent check of it).
+#[must_use]
+pub fn tov_a2_svd(jac: &Matrix6xX<f64>, u: &Vector6<f64>) -> f64 {
+    let u = u.normalize();
+    let svd = SVD::new(jac.clone(), true, false);
+    let uu = svd.u.expect("requested U");
+    let smax = svd.singular_values.max();
+    if smax == 0.0 {
+        return 0.0;
+    }
+    let mut d = 0.0;
+    for k in 0..svd.singular_values.len().min(6) {
+        let c = uu.column(k).dot(&u);
+        let s = svd.singular_values[k];
+        if s <= 1e-12 * smax {
+            if c.abs() > 1e-12 {
+                return 0.0;
+            }
+        } else {
+            d += c * c / (s * s);
+        }
+    }
+    // Fewer than 6 singular values (n < 6): the rest of ℝ⁶ is unreachable.
+    let covered: f64 = (0..svd.singular_values.len().min(6)).map(|k| uu.column(k).dot(&u).powi(2)).sum();
+    if covered < 1.0 - 1e-12 {
+        return 0.0;
+    }
+    if d > 0.0 {
+        1.0 / d
+    } else {
+        0.0
+    }
+}
+
+/// Effective mass along `u`: `m_e = 1 / (uᵀ Λ⁻¹ u)` with `Λ⁻¹ = J M⁻¹ Jᵀ`
+/// (Khatib 1995; the paper's TEM integrand, eq. EffMass). `u` is normalised
+/// here. kg for a pure translation direction. `+∞` where `uᵀΛ⁻¹u = 0` (`u`
+/// along a direction the arm cannot move in: it cannot yield to an impact
+/// there); 0 for `u = 0`.
+#[must_use]
+pub fn effective_mass(lambda_inv: &Matrix6<f64>, u: &Vector6<f64>) -> f64 {
+    let norm = u.norm();
+    if norm == 0.0 || !norm.is_finite() {
+        return 0.0;
+    }
+    let u = u / norm;
+    let d = u.dot(&(lambda_inv * u));
+    if d > 0.0 {
+        1.0 / d
+    } else {
+        f64::INFINITY
+    }
+}

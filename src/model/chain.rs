@@ -1,0 +1,320 @@
+//! A serial kinematic chain cut from a [`RobotTree`]: the coordinates are the
+//! revolute (and continuous) joints on the path from a base link to a tip
+//! frame; every other movable joint is locked at a configured value (default
+//! 0, mimic joints follow their master); links joined by fixed or locked joints
+//! are merged into one rigid body with their composite inertia. Baxter's arm,
+//! ~20 URDF links from `base` to `left_gripper`, becomes 7 bodies.
+//!
+//! Body `i` moves with coordinate `q[i]`. Its frame is the child link frame of
+//! joint `i`; `parent_from_joint` places the joint frame in the parent body's
+//! frame (or the base link's frame for the first body), and the joint turns
+//! about `axis` (in the body frame) by `q[i]`.
+
+use std::collections::HashMap;
+
+use nalgebra::{Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
+
+use crate::error::{Error, Result};
+use crate::model::urdf::{check_inertia, JointKind, Limit, RobotTree};
+use crate::spatial::{Pose, SpatialInertia};
+
+/// Standard gravity in the base frame (m/s²).
+pub const STANDARD_GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
+
+/// One moving body of the chain.
+#[derive(Clone, Debug)]
+pub struct Body {
+    /// Name of the URDF joint that moves it.
+    pub joint_name: String,
+    /// Parent body (`None`: the base).
+    pub parent: Option<usize>,
+    /// Joint frame in the parent body's frame at `q = 0`.
+    pub parent_from_joint: Pose,
+    /// Rotation axis in the body frame (unit).
+    pub axis: Vector3<f64>,
+    /// Composite inertia of the merged links, in the body frame.
+    pub inertia: SpatialInertia,
+    /// Limits; continuous joints get ±∞ position limits.
+    pub limit: Limit,
+    /// Viscous damping from the URDF (used only when [`Chain::joint_damping`] is on).
+    pub damping: f64,
+    /// URDF links merged into this body.
+    pub links: Vec<String>,
+}
+
+/// A named frame rigidly attached to a body (or to the base).
+#[derive(Clone, Debug)]
+pub struct Frame {
+    pub name: String,
+    /// `None`: fixed to the base link.
+    pub body: Option<usize>,
+    /// The frame in its body's frame (or in the base link's frame).
+    pub body_from_frame: Pose,
+}
+
+/// A rigid payload (the grasped object) fixed to a frame of the chain.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Payload {
+    /// Frame it is attached to.
+    pub frame: String,
+    /// Pose of the payload's CoM frame in that frame.
+    pub frame_from_com: Pose,
+    pub mass: f64,
+    /// Rotational inertia about the CoM, in the CoM frame.
+    pub inertia_com: Matrix3<f64>,
+}
+
+impl Payload {
+    /// A uniform solid box of edge lengths `size` whose centre frame is `frame_from_com`.
+    #[must_use]
+    pub fn uniform_box(frame: &str, frame_from_com: Pose, mass: f64, size: Vector3<f64>) -> Self {
+        Payload { frame: frame.to_string(), frame_from_com, mass, inertia_com: SpatialInertia::uniform_box(mass, size).inertia_com() }
+    }
+}
+
+/// Options for [`Chain::new`].
+#[derive(Clone, Debug, Default)]
+pub struct ChainOptions {
+    /// Values of locked joints by name (rad or m); absent ones are 0, mimic joints follow their master.
+    pub locked: HashMap<String, f64>,
+}
+
+/// The immutable model the analytic algorithms run on.
+#[derive(Clone, Debug)]
+pub struct Chain {
+    pub bodies: Vec<Body>,
+    pub frames: Vec<Frame>,
+    frame_index: HashMap<String, usize>,
+    /// Gravity in the base frame; default [`STANDARD_GRAVITY`], zero for "gravity off".
+    pub gravity: Vector3<f64>,
+    /// Add `damping·v` to inverse dynamics (default off).
+    pub joint_damping: bool,
+    pub base_link: String,
+    pub tip_frame: String,
+    /// Where the model came from, for messages.
+    pub source: String,
+}
+
+fn locked_motion(kind: JointKind, axis: &Unit<Vector3<f64>>, value: f64) -> Pose {
+    match kind {
+        JointKind::Revolute | JointKind::Continuous => Pose::from_parts(Translation3::identity(), nalgebra::Rotation3::from_axis_angle(axis, value)),
+        JointKind::Prismatic => Pose::from_parts(Translation3::from(axis.into_inner() * value), nalgebra::Rotation3::identity()),
+        JointKind::Fixed | JointKind::Floating | JointKind::Planar => Pose::identity(),
+    }
+}
+
+impl Chain {
+    /// Cut the chain `base -> tip` out of `tree`.
+    pub fn new(tree: &RobotTree, base: &str, tip: &str, options: &ChainOptions) -> Result<Chain> {
+        let err = |reason: String| Error::InvalidChain { path: tree.source.clone(), base: base.into(), tip: tip.into(), reason };
+        let base_id = tree.link_id(base).ok_or_else(|| Error::UnknownFrame { path: tree.source.clone(), name: base.into() })?;
+        let tip_id = tree.link_id(tip).ok_or_else(|| Error::UnknownFrame { path: tree.source.clone(), name: tip.into() })?;
+
+        // Joints from base down to tip.
+        let mut path = Vec::new();
+        let mut l = tip_id;
+        while l != base_id {
+            let j = tree.parent_joint(l).ok_or_else(|| err(format!("'{base}' is not an ancestor of '{tip}'")))?;
+            path.push(j);
+            l = tree.joints[j].parent;
+        }
+        path.reverse();
+
+        // Locked values, with mimic joints following their master.
+        for name in options.locked.keys() {
+            if tree.joint_id(name).is_none() {
+                return Err(Error::UnknownJoint { path: tree.source.clone(), name: name.clone() });
+            }
+        }
+        let locked_value = |j: usize| -> Result<f64> {
+            let joint = &tree.joints[j];
+            let value = match (options.locked.get(&joint.name), &joint.mimic) {
+                (Some(v), _) => *v,
+                (None, Some((master, mult, off))) => options.locked.get(master).copied().unwrap_or(0.0) * mult + off,
+                (None, None) => 0.0,
+            };
+            if let Some(lim) = joint.limit {
+                if !matches!(joint.kind, JointKind::Continuous) && !(lim.lower - 1e-12..=lim.upper + 1e-12).contains(&value) {
+                    return Err(Error::InvalidJoint {
+                        at: tree.at(joint.line),
+                        joint: joint.name.clone(),
+                        reason: format!("locked at {value}, outside its limits [{}, {}]", lim.lower, lim.upper),
+                    });
+                }
+            }
+            if !value.is_finite() {
+                return Err(Error::InvalidJoint { at: tree.at(joint.line), joint: joint.name.clone(), reason: format!("locked value {value} is not finite") });
+            }
+            Ok(value)
+        };
+
+        let mut is_coordinate = vec![None; tree.joints.len()];
+        for (k, &j) in path.iter().filter(|&&j| matches!(tree.joints[j].kind, JointKind::Revolute | JointKind::Continuous)).enumerate() {
+            is_coordinate[j] = Some(k);
+        }
+        for &j in &path {
+            if matches!(tree.joints[j].kind, JointKind::Floating | JointKind::Planar) {
+                let joint = &tree.joints[j];
+                return Err(Error::InvalidJoint { at: tree.at(joint.line), joint: joint.name.clone(), reason: format!("{:?} joints cannot be part of a chain", joint.kind).to_lowercase() });
+            }
+        }
+
+        // Owner body of every link (None: the base) and its placement in the owner's frame
+        // (for base-owned links: in the root link's frame, re-based below).
+        let n_links = tree.links.len();
+        let mut owner: Vec<Option<usize>> = vec![None; n_links];
+        let mut placement = vec![Pose::identity(); n_links];
+        let mut stack = vec![tree.root];
+        while let Some(l) = stack.pop() {
+            for &j in tree.child_joints(l) {
+                let joint = &tree.joints[j];
+                let c = joint.child;
+                if let Some(k) = is_coordinate[j] {
+                    owner[c] = Some(k);
+                    placement[c] = Pose::identity();
+                } else {
+                    owner[c] = owner[l];
+                    placement[c] = placement[l] * joint.origin * locked_motion(joint.kind, &joint.axis, locked_value(j)?);
+                }
+                stack.push(c);
+            }
+        }
+        let base_from_root = placement[base_id].inverse();
+        for l in 0..n_links {
+            if owner[l].is_none() {
+                placement[l] = base_from_root * placement[l];
+            }
+        }
+
+        let mut bodies = Vec::new();
+        for &j in path.iter().filter(|&&j| is_coordinate[j].is_some()) {
+            let joint = &tree.joints[j];
+            let limit = joint.limit.unwrap_or(Limit { lower: f64::NEG_INFINITY, upper: f64::INFINITY, effort: f64::INFINITY, velocity: f64::INFINITY });
+            let limit = if joint.kind == JointKind::Continuous { Limit { lower: f64::NEG_INFINITY, upper: f64::INFINITY, ..limit } } else { limit };
+            bodies.push(Body {
+                joint_name: joint.name.clone(),
+                parent: owner[joint.parent],
+                parent_from_joint: placement[joint.parent] * joint.origin,
+                axis: joint.axis.into_inner(),
+                inertia: SpatialInertia::ZERO,
+                limit,
+                damping: joint.damping,
+                links: Vec::new(),
+            });
+        }
+        if bodies.is_empty() {
+            return Err(err("no revolute joint between them".into()));
+        }
+        let mut frames = Vec::with_capacity(n_links);
+        let mut frame_index = HashMap::new();
+        for (l, link) in tree.links.iter().enumerate() {
+            if let Some(k) = owner[l] {
+                bodies[k].inertia += link.inertia.to_parent(&placement[l]);
+                bodies[k].links.push(link.name.clone());
+            }
+            frame_index.insert(link.name.clone(), frames.len());
+            frames.push(Frame { name: link.name.clone(), body: owner[l], body_from_frame: placement[l] });
+        }
+        // Every moving body must have a positive-definite spatial inertia: then kinetic energy
+        // vanishes only for v = 0, so M(q) is positive definite at every q (crba, op_space rely on it).
+        for b in &bodies {
+            if b.inertia.mass <= 0.0 || check_inertia(&b.inertia.inertia_com()).is_err() || b.inertia.inertia_com().iter().all(|&x| x == 0.0) {
+                return Err(err(format!(
+                    "the body moved by joint '{}' (links {}) has mass {} and no positive-definite inertia: the mass matrix would be singular",
+                    b.joint_name,
+                    b.links.join(", "),
+                    b.inertia.mass
+                )));
+            }
+        }
+        Ok(Chain {
+            bodies,
+            frames,
+            frame_index,
+            gravity: STANDARD_GRAVITY,
+            joint_damping: false,
+            base_link: base.to_string(),
+            tip_frame: tip.to_string(),
+            source: tree.source.clone(),
+        })
+    }
+
+    /// Number of coordinates (= bodies).
+    #[must_use]
+    pub fn nv(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// Index of a frame by name.
+    pub fn frame_id(&self, name: &str) -> Result<usize> {
+        self.frame_index.get(name).copied().ok_or_else(|| Error::UnknownFrame { path: self.source.clone(), name: name.into() })
+    }
+
+    /// Names of the coordinates' joints, in order.
+    #[must_use]
+    pub fn joint_names(&self) -> Vec<&str> {
+        self.bodies.iter().map(|b| b.joint_name.as_str()).collect()
+    }
+
+    /// A copy with gravity set (base frame, m/s²).
+    #[must_use]
+    pub fn with_gravity(mut self, gravity: Vector3<f64>) -> Chain {
+        self.gravity = gravity;
+        self
+    }
+
+    /// A copy with joint damping in inverse dynamics on or off.
+    #[must_use]
+    pub fn with_joint_damping(mut self, on: bool) -> Chain {
+        self.joint_damping = on;
+        self
+    }
+
+    /// A copy of this chain carrying `payload`: its inertia is added to the body
+    /// its frame is on, and its CoM becomes a frame named `payload`.
+    pub fn with_payload(&self, payload: &Payload) -> Result<Chain> {
+        let bad = |reason: String| Error::InvalidPayload { reason };
+        if !payload.mass.is_finite() || payload.mass <= 0.0 {
+            return Err(bad(format!("mass must be positive and finite, got {}", payload.mass)));
+        }
+        check_inertia(&payload.inertia_com).map_err(bad)?;
+        if payload.frame_from_com.translation.vector.iter().any(|x| !x.is_finite()) {
+            return Err(bad(format!("offset is not finite: {:?}", payload.frame_from_com.translation.vector.as_slice())));
+        }
+        let f = &self.frames[self.frame_id(&payload.frame)?];
+        let Some(body) = f.body else {
+            return Err(bad(format!("frame '{}' is fixed to the base '{}', a payload there has no effect", payload.frame, self.base_link)));
+        };
+        let body_from_com = f.body_from_frame * payload.frame_from_com;
+        let mut out = self.clone();
+        out.bodies[body].inertia += SpatialInertia::from_com(payload.mass, Vector3::zeros(), payload.inertia_com).to_parent(&body_from_com);
+        out.frame_index.insert("payload".into(), out.frames.len());
+        out.frames.push(Frame { name: "payload".into(), body: Some(body), body_from_frame: body_from_com });
+        Ok(out)
+    }
+
+    /// Check that a configuration has the right length and is within limits;
+    /// the error names the joint and value.
+    pub fn check_configuration(&self, q: &[f64]) -> std::result::Result<(), String> {
+        if q.len() != self.nv() {
+            return Err(format!("expected {} joint values, got {}", self.nv(), q.len()));
+        }
+        for (b, &x) in self.bodies.iter().zip(q) {
+            if !x.is_finite() {
+                return Err(format!("joint {} = {x} is not finite", b.joint_name));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Unit quaternion of a pose with `w >= 0` (the sign convention of every file postgrasp writes).
+#[must_use]
+pub fn quaternion_w_positive(pose: &Pose) -> UnitQuaternion<f64> {
+    let q = UnitQuaternion::from_rotation_matrix(&pose.rotation);
+    if q.w < 0.0 {
+        UnitQuaternion::new_unchecked(-q.into_inner())
+    } else {
+        q
+    }
+}
