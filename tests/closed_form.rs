@@ -1,0 +1,69 @@
+//! A planar two-link arm whose M, g and τ are known in closed form.
+
+mod common;
+
+use nalgebra::Vector3;
+use postgrasp::dynamics::{crba, gravity_torques, rnea};
+use postgrasp::kinematics::frame_placement;
+use postgrasp::model::{Chain, ChainOptions, RobotTree};
+use postgrasp::Data;
+use proptest::prelude::*;
+
+const L1: f64 = 0.7;
+const L2: f64 = 0.45;
+const M1: f64 = 2.3;
+const M2: f64 = 1.1;
+const C1: f64 = 0.31;
+const C2: f64 = 0.2;
+const I1: f64 = 0.061; // about each CoM, z axis
+const I2: f64 = 0.023;
+const G: f64 = 9.81;
+
+fn two_link() -> Chain {
+    let urdf = format!(
+        r#"<robot name="planar">
+  <link name="base"/>
+  <link name="l1"><inertial><origin xyz="{C1} 0 0"/><mass value="{M1}"/>
+    <inertia ixx="0.001" ixy="0" ixz="0" iyy="{I1}" iyz="0" izz="{I1}"/></inertial></link>
+  <link name="l2"><inertial><origin xyz="{C2} 0 0"/><mass value="{M2}"/>
+    <inertia ixx="0.001" ixy="0" ixz="0" iyy="{I2}" iyz="0" izz="{I2}"/></inertial></link>
+  <link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="100" velocity="10"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/><origin xyz="{L1} 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="100" velocity="10"/></joint>
+  <joint name="tip_fixed" type="fixed"><parent link="l2"/><child link="tip"/><origin xyz="{L2} 0 0"/></joint>
+</robot>"#
+    );
+    let tree = RobotTree::from_urdf_str(&urdf, "planar.urdf").unwrap();
+    // Gravity along −y: the arm moves in the vertical x-y plane.
+    Chain::new(&tree, "base", "tip", &ChainOptions::default()).unwrap().with_gravity(Vector3::new(0.0, -G, 0.0))
+}
+
+proptest! {
+    #[test]
+    fn two_link_closed_form(q in prop::array::uniform2(-3.0..3.0f64), v in prop::array::uniform2(-3.0..3.0f64), a in prop::array::uniform2(-5.0..5.0f64)) {
+        let chain = two_link();
+        let mut d = Data::new(&chain);
+        let (c2, s2) = (q[1].cos(), q[1].sin());
+        let m11 = I1 + I2 + M1 * C1 * C1 + M2 * (L1 * L1 + C2 * C2 + 2.0 * L1 * C2 * c2);
+        let m12 = I2 + M2 * (C2 * C2 + L1 * C2 * c2);
+        let m22 = I2 + M2 * C2 * C2;
+        let m = crba(&chain, &mut d, &q).clone();
+        for (got, want) in [(m[(0, 0)], m11), (m[(0, 1)], m12), (m[(1, 0)], m12), (m[(1, 1)], m22)] {
+            prop_assert!((got - want).abs() <= 1e-12, "M entry {got} vs {want}");
+        }
+        let g1 = (M1 * C1 + M2 * L1) * G * q[0].cos() + M2 * C2 * G * (q[0] + q[1]).cos();
+        let g2 = M2 * C2 * G * (q[0] + q[1]).cos();
+        let g = gravity_torques(&chain, &mut d, &q).clone();
+        prop_assert!((g[0] - g1).abs() <= 1e-12 && (g[1] - g2).abs() <= 1e-12, "g {g} vs ({g1}, {g2})");
+        let h = M2 * L1 * C2 * s2;
+        let tau1 = m11 * a[0] + m12 * a[1] - h * (2.0 * v[0] * v[1] + v[1] * v[1]) + g1;
+        let tau2 = m12 * a[0] + m22 * a[1] + h * v[0] * v[0] + g2;
+        let tau = rnea(&chain, &mut d, &q, &v, &a).clone();
+        prop_assert!((tau[0] - tau1).abs() <= 1e-11 && (tau[1] - tau2).abs() <= 1e-11, "tau {tau} vs ({tau1}, {tau2})");
+        let tip = frame_placement(&chain, &mut d, &q, chain.frame_id("tip").unwrap()).translation.vector;
+        let want = Vector3::new(L1 * q[0].cos() + L2 * (q[0] + q[1]).cos(), L1 * q[0].sin() + L2 * (q[0] + q[1]).sin(), 0.0);
+        prop_assert!((tip - want).norm() <= 1e-14);
+    }
+}

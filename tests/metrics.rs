@@ -1,0 +1,107 @@
+//! The pointwise metrics against independent computations and closed forms.
+
+mod common;
+
+use common::*;
+use nalgebra::{DMatrix, Matrix3, Matrix6, Matrix6xX, Translation3, Vector3, Vector6};
+use postgrasp::dynamics::op_space_inertia_inverse;
+use postgrasp::kinematics::{frame_jacobian, ReferenceFrame};
+use postgrasp::metrics::pointwise::tov_a2_svd;
+use postgrasp::metrics::{effective_mass, tov_a2};
+use postgrasp::model::Payload;
+use postgrasp::spatial::Pose;
+use postgrasp::Data;
+use proptest::prelude::*;
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// a² by Cholesky equals a² by SVD and by an explicit inverse of JJᵀ.
+    #[test]
+    fn tov_a2_agrees_with_svd_and_inverse((q, _v, _a) in baxter_state(), u in prop::array::uniform6(-1.0..1.0f64)) {
+        let u = Vector6::from(u);
+        prop_assume!(u.norm() > 1e-3);
+        let chain = arm_chain(&project_tree(), "left");
+        let mut d = Data::new(&chain);
+        let frame = chain.frame_id("left_gripper").unwrap();
+        let j = frame_jacobian(&chain, &mut d, &q, frame, ReferenceFrame::LocalWorldAligned).clone();
+        let a2 = tov_a2(&j, &u);
+        let un = u.normalize();
+        let explicit = 1.0 / un.dot(&((&j * j.transpose()).try_inverse().unwrap() * un));
+        prop_assert!((a2 - tov_a2_svd(&j, &u)).abs() <= 1e-9 * a2, "svd");
+        prop_assert!((a2 - explicit).abs() <= 1e-9 * a2, "explicit");
+        // Basis invariance: LOCAL Jacobian with u rotated into the frame gives the same a².
+        let jl = frame_jacobian(&chain, &mut d, &q, frame, ReferenceFrame::Local).clone();
+        let r = postgrasp::kinematics::frame_placement(&chain, &mut d, &q, frame).rotation;
+        let ul = Vector6::from_iterator((r.inverse() * un.fixed_rows::<3>(0)).iter().chain((r.inverse() * un.fixed_rows::<3>(3)).iter()).copied());
+        prop_assert!((tov_a2(&jl, &ul) - a2).abs() <= 1e-9 * a2, "basis");
+        // m_e from the Cholesky Λ⁻¹ equals 1/(uᵀ J M⁻¹ Jᵀ u) with an explicit M⁻¹.
+        let li = op_space_inertia_inverse(&chain, &mut d, &q, frame);
+        let m = postgrasp::dynamics::crba(&chain, &mut d, &q).clone();
+        let me_explicit = 1.0 / un.dot(&(&j * m.try_inverse().unwrap() * j.transpose() * un));
+        let me = effective_mass(&li, &u);
+        prop_assert!((me - me_explicit).abs() <= 1e-9 * me);
+    }
+
+    /// A point mass m at the tool adds m to the translational block of Λ:
+    /// Λ(arm + m) = Λ(arm) + m·diag(I₃, 0) (Woodbury; exact for redundant arms too).
+    #[test]
+    fn point_payload_adds_to_translational_lambda((q, _v, _a) in baxter_state(), m in 0.05..5.0f64) {
+        let bare = arm_chain(&project_tree(), "left");
+        let p = Payload { frame: "left_gripper".into(), frame_from_com: Pose::from_parts(Translation3::identity(), nalgebra::Rotation3::identity()), mass: m, inertia_com: Matrix3::zeros() };
+        let loaded = bare.with_payload(&p).unwrap();
+        let frame = bare.frame_id("left_gripper").unwrap();
+        let li_bare = op_space_inertia_inverse(&bare, &mut Data::new(&bare), &q, frame);
+        let li_loaded = op_space_inertia_inverse(&loaded, &mut Data::new(&loaded), &q, frame);
+        let mut add = Matrix6::zeros();
+        add.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * m));
+        let want = (li_bare.try_inverse().unwrap() + add).try_inverse().unwrap();
+        let e = (li_loaded - want).amax();
+        prop_assert!(e <= 1e-9 * li_loaded.amax(), "Λ⁻¹ differs by {e:e}");
+        // Along a pure translation d, the closed form of the effective mass.
+        let dir = Vector6::new(0.3, -0.5, 0.8, 0.0, 0.0, 0.0);
+        let closed = 1.0 / dir.normalize().dot(&(want * dir.normalize()));
+        prop_assert!((effective_mass(&li_loaded, &dir) - closed).abs() <= 1e-9 * closed);
+    }
+}
+
+/// At and near a singularity a² is finite, non-negative and tends to 0, never NaN.
+#[test]
+fn tov_a2_at_singularities() {
+    // A Jacobian that cannot move along x at all (row 0 zero), and one that almost cannot.
+    let base = DMatrix::from_fn(6, 7, |r, c| ((r * 7 + c) as f64 * 0.37).sin());
+    for scale in [0.0, 1e-9, 1e-15] {
+        let mut j = Matrix6xX::from_column_slice(base.as_slice());
+        for c in 0..7 {
+            j[(0, c)] *= scale;
+        }
+        let along_x = Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let a2 = tov_a2(&j, &along_x);
+        assert!(a2.is_finite() && a2 >= 0.0, "scale {scale}: a² = {a2}");
+        assert!(a2 <= scale * scale * 10.0, "scale {scale}: a² = {a2} should vanish like the scale²");
+        // Orthogonal to the lost direction the radius stays positive (scale 0: exactly rank 5).
+        let along_y = Vector6::new(0.0, 1.0, 0.0, 0.0, 0.0, 0.0);
+        assert!(tov_a2(&j, &along_y).is_finite());
+        let svd = tov_a2_svd(&j, &along_x);
+        assert!(svd.is_finite() && svd >= 0.0);
+    }
+    // A 3-joint Jacobian spans only 3 of 6 directions.
+    let j3 = Matrix6xX::from_column_slice(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
+    assert_eq!(tov_a2(&j3, &Vector6::new(0.0, 0.0, 0.0, 1.0, 0.0, 0.0)), 0.0);
+    assert!((tov_a2(&j3, &Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0)) - 1.0).abs() < 1e-12);
+    assert_eq!(tov_a2(&j3, &Vector6::zeros()), 0.0);
+    // Effective mass: infinite along a direction the arm cannot yield in, never NaN.
+    let li = Matrix6::from_diagonal(&Vector6::new(0.0, 1.0, 1.0, 1.0, 1.0, 1.0));
+    assert_eq!(effective_mass(&li, &Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0)), f64::INFINITY);
+    assert!((effective_mass(&li, &Vector6::new(0.0, 2.0, 0.0, 0.0, 0.0, 0.0)) - 1.0).abs() < 1e-15);
+}
+
+/// The uniform box inertia used for the paper's object, by hand: 0.4 kg, 0.15 x 0.5 x 0.2 m.
+#[test]
+fn uniform_box_inertia_closed_form() {
+    let i = postgrasp::spatial::SpatialInertia::uniform_box(0.4, Vector3::new(0.15, 0.5, 0.2)).inertia_com();
+    let want = [0.4 / 12.0 * (0.25 + 0.04), 0.4 / 12.0 * (0.0225 + 0.04), 0.4 / 12.0 * (0.0225 + 0.25)];
+    for k in 0..3 {
+        assert!((i[(k, k)] - want[k]).abs() < 1e-15);
+    }
+}
