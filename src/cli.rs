@@ -9,7 +9,11 @@ use clap::{Parser, Subcommand, ValueEnum};
 use crate::commands::dynamics::{BadInput, DynamicsArgs, PayloadBox};
 
 #[derive(Parser, Debug)]
-#[command(name = "postgrasp", version, about = "Which grasp is best for the motion after it? Post-grasp metrics (TOV, TME, TEM) on Baxter")]
+#[command(
+    name = "postgrasp",
+    version,
+    about = "Which grasp is best for the motion after it? Post-grasp metrics (TOV, TME, TEM) on Baxter"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -28,6 +32,7 @@ pub enum Arm {
 }
 
 #[derive(Subcommand, Debug)]
+#[allow(clippy::large_enum_variant)] // parsed once per process
 pub enum Command {
     /// Inverse dynamics, mass matrix, Jacobian and metrics for each row of a CSV of joint states.
     Dynamics {
@@ -50,14 +55,14 @@ pub enum Command {
         #[arg(long)]
         payload_mass: Option<f64>,
         /// Payload box edge lengths LX,LY,LZ (m).
-        #[arg(long, value_delimiter = ',', num_args = 3)]
-        payload_box: Option<Vec<f64>>,
+        #[arg(long, value_parser = triple)]
+        payload_box: Option<[f64; 3]>,
         /// Payload centre in --frame, X,Y,Z (m).
-        #[arg(long, value_delimiter = ',', num_args = 3, allow_hyphen_values = true)]
-        payload_xyz: Option<Vec<f64>>,
+        #[arg(long, value_parser = triple, allow_hyphen_values = true)]
+        payload_xyz: Option<[f64; 3]>,
         /// Payload orientation in --frame, roll,pitch,yaw (rad; R = Rz·Ry·Rx).
-        #[arg(long, value_delimiter = ',', num_args = 3, allow_hyphen_values = true)]
-        payload_rpy: Option<Vec<f64>>,
+        #[arg(long, value_parser = triple, allow_hyphen_values = true)]
+        payload_rpy: Option<[f64; 3]>,
         /// Input CSV: header with q_<joint>, v_<joint>, a_<joint> (and optionally ux,uy,uz,wx,wy,wz).
         #[arg(long)]
         input: PathBuf,
@@ -69,25 +74,46 @@ pub enum Command {
     Sweep,
 }
 
-fn arr3(v: Option<Vec<f64>>, default: [f64; 3]) -> [f64; 3] {
-    v.map_or(default, |v| [v[0], v[1], v[2]])
+/// Parse `X,Y,Z` into three finite numbers.
+fn triple(s: &str) -> Result<[f64; 3], String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        return Err(format!("expected three comma-separated numbers X,Y,Z, got '{s}'"));
+    }
+    let mut out = [0.0; 3];
+    for (o, p) in out.iter_mut().zip(&parts) {
+        *o = p.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| format!("'{p}' is not a finite number"))?;
+    }
+    Ok(out)
 }
 
 fn dynamics_args(cmd: Command) -> Result<DynamicsArgs, BadInput> {
-    let Command::Dynamics { urdf, arm, frame, gravity, damping, payload_mass, payload_box, payload_xyz, payload_rpy, input, output } = cmd else {
+    let Command::Dynamics {
+        urdf,
+        arm,
+        frame,
+        gravity,
+        damping,
+        payload_mass,
+        payload_box,
+        payload_xyz,
+        payload_rpy,
+        input,
+        output,
+    } = cmd
+    else {
         unreachable!("called with the dynamics command")
     };
     let any_payload_geometry = payload_box.is_some() || payload_xyz.is_some() || payload_rpy.is_some();
     let payload = match (payload_mass, payload_box) {
         (Some(mass), Some(size)) => {
-            let size = arr3(Some(size), [0.0; 3]);
             if !mass.is_finite() || mass <= 0.0 {
                 return Err(BadInput(format!("--payload-mass must be positive and finite, got {mass}")));
             }
             if size.iter().any(|x| !x.is_finite() || *x <= 0.0) {
                 return Err(BadInput(format!("--payload-box sizes must be positive and finite, got {size:?}")));
             }
-            let (xyz, rpy) = (arr3(payload_xyz, [0.0; 3]), arr3(payload_rpy, [0.0; 3]));
+            let (xyz, rpy) = (payload_xyz.unwrap_or([0.0; 3]), payload_rpy.unwrap_or([0.0; 3]));
             if xyz.iter().chain(&rpy).any(|x| !x.is_finite()) {
                 return Err(BadInput(format!("--payload-xyz {xyz:?} and --payload-rpy {rpy:?} must be finite")));
             }
@@ -95,7 +121,9 @@ fn dynamics_args(cmd: Command) -> Result<DynamicsArgs, BadInput> {
         }
         (Some(_), None) => return Err(BadInput("--payload-mass needs --payload-box LX,LY,LZ".into())),
         (None, Some(_)) => return Err(BadInput("--payload-box needs --payload-mass".into())),
-        (None, None) if any_payload_geometry => return Err(BadInput("--payload-xyz/--payload-rpy need --payload-mass and --payload-box".into())),
+        (None, None) if any_payload_geometry => {
+            return Err(BadInput("--payload-xyz/--payload-rpy need --payload-mass and --payload-box".into()))
+        }
         (None, None) => None,
     };
     if input == output {
@@ -124,9 +152,14 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             eprintln!("postgrasp dynamics: {rows} rows -> {}", args.output.display());
         }
         Command::Sweep => {
-            println!("postgrasp {}: the sweep (paper pipeline and simulation) is not implemented yet.", env!("CARGO_PKG_VERSION"));
+            println!(
+                "postgrasp {}: the sweep (paper pipeline and simulation) is not implemented yet.",
+                env!("CARGO_PKG_VERSION")
+            );
             println!("Implemented: the analytic core (URDF loading and validation, FK, Jacobians, RNEA, CRBA,");
-            println!("operational-space inertia, payloads, TOV/effort/effective-mass integrands) and `postgrasp dynamics`.");
+            println!(
+                "operational-space inertia, payloads, TOV/effort/effective-mass integrands) and `postgrasp dynamics`."
+            );
             println!("Try: postgrasp dynamics --help");
         }
     }
@@ -147,7 +180,12 @@ fn exit_code(e: &anyhow::Error) -> i32 {
 /// as internal errors (exit 1) without Rust's panic banner.
 pub fn main() -> i32 {
     std::panic::set_hook(Box::new(|info| {
-        let msg = info.payload().downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| info.payload().downcast_ref::<String>().cloned()).unwrap_or_default();
+        let msg = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_default();
         let loc = info.location().map(|l| format!(" ({}:{})", l.file(), l.line())).unwrap_or_default();
         eprintln!("postgrasp: internal error, please report it: {msg}{loc}");
     }));

@@ -154,8 +154,11 @@ pub struct SpatialInertia {
 }
 
 impl SpatialInertia {
-    pub const ZERO: SpatialInertia =
-        SpatialInertia { mass: 0.0, first_moment: Vector3::new(0.0, 0.0, 0.0), inertia_origin: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0) };
+    pub const ZERO: SpatialInertia = SpatialInertia {
+        mass: 0.0,
+        first_moment: Vector3::new(0.0, 0.0, 0.0),
+        inertia_origin: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
 
     /// From mass, CoM `c` and inertia about the CoM (all in this frame).
     #[must_use]
@@ -205,18 +208,24 @@ impl SpatialInertia {
         0.5 * m.dot(&self.mul_motion(m))
     }
 
-    /// This inertia expressed in the parent frame, given `parent_from_self`.
+    /// This inertia expressed in the parent frame, given `parent_from_self = (R, p)`:
+    /// `m' = m`, `h' = R h + m p`,
+    /// `I_o' = R I_o Rᵀ + m(|p|²𝟙 − p pᵀ) + 2(p·h_R)𝟙 − h_R pᵀ − p h_Rᵀ` with `h_R = R h`
+    /// (the parallel-axis terms `−m[p]×² − [p]×[h_R]× − [h_R]×[p]×` expanded with
+    /// `[a]×[b]× = b aᵀ − (a·b)𝟙`).
     #[must_use]
     pub fn to_parent(&self, parent_from_self: &Pose) -> SpatialInertia {
         let r = parent_from_self.rotation.matrix();
         let p = &parent_from_self.translation.vector;
         let h = r * self.first_moment;
-        let (sp, sh) = (skew(p), skew(&h));
-        SpatialInertia {
-            mass: self.mass,
-            first_moment: h + p * self.mass,
-            inertia_origin: r * self.inertia_origin * r.transpose() - sp * sp * self.mass - sp * sh - sh * sp,
-        }
+        let m = self.mass;
+        let diag = m * p.norm_squared() + 2.0 * p.dot(&h);
+        let mut i =
+            r * self.inertia_origin * r.transpose() - p * (p.transpose() * m) - h * p.transpose() - p * h.transpose();
+        i[(0, 0)] += diag;
+        i[(1, 1)] += diag;
+        i[(2, 2)] += diag;
+        SpatialInertia { mass: m, first_moment: h + p * m, inertia_origin: i }
     }
 }
 

@@ -36,7 +36,12 @@ fn log3_small(r: &Matrix3<f64>) -> Vector3<f64> {
 /// Gravitational potential V(q) = −Σ m_i gᵀ c_i(q) from the bodies' CoMs.
 fn potential(chain: &Chain, d: &mut Data, q: &[f64]) -> f64 {
     let poses = forward_kinematics(chain, d, q).to_vec();
-    chain.bodies.iter().zip(&poses).map(|(b, x)| -b.inertia.mass * chain.gravity.dot(&(x * nalgebra::Point3::from(b.inertia.com())).coords)).sum()
+    chain
+        .bodies
+        .iter()
+        .zip(&poses)
+        .map(|(b, x)| -b.inertia.mass * chain.gravity.dot(&(x * nalgebra::Point3::from(b.inertia.com())).coords))
+        .sum()
 }
 
 proptest! {

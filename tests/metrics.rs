@@ -86,7 +86,9 @@ fn tov_a2_at_singularities() {
         assert!(svd.is_finite() && svd >= 0.0);
     }
     // A 3-joint Jacobian spans only 3 of 6 directions.
-    let j3 = Matrix6xX::from_column_slice(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
+    let j3 = Matrix6xX::from_column_slice(&[
+        1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0,
+    ]);
     assert_eq!(tov_a2(&j3, &Vector6::new(0.0, 0.0, 0.0, 1.0, 0.0, 0.0)), 0.0);
     assert!((tov_a2(&j3, &Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0)) - 1.0).abs() < 1e-12);
     assert_eq!(tov_a2(&j3, &Vector6::zeros()), 0.0);

@@ -17,14 +17,19 @@ use serde_json::Value;
 const TOL: f64 = 1e-9;
 
 fn f(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().flat_map(|x| match x {
-        Value::Array(row) => row.iter().map(|y| y.as_f64().unwrap()).collect::<Vec<_>>(),
-        other => vec![other.as_f64().unwrap()],
-    }).collect()
+    v.as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|x| match x {
+            Value::Array(row) => row.iter().map(|y| y.as_f64().unwrap()).collect::<Vec<_>>(),
+            other => vec![other.as_f64().unwrap()],
+        })
+        .collect()
 }
 
 fn check_tree(tree: &RobotTree, label: &str) {
-    let fixture: Value = serde_json::from_str(&std::fs::read_to_string(repo("tests/fixtures/pinocchio_baxter.json")).unwrap()).unwrap();
+    let fixture: Value =
+        serde_json::from_str(&std::fs::read_to_string(repo("tests/fixtures/pinocchio_baxter.json")).unwrap()).unwrap();
     let p = &fixture["payload"];
     let size = f(&p["size"]);
     let (xyz, rpy) = (f(&p["xyz"]), f(&p["rpy"]));
@@ -34,8 +39,11 @@ fn check_tree(tree: &RobotTree, label: &str) {
         let bare = arm_chain(tree, side);
         assert_eq!(bare.joint_names(), f_names(&arm["joints"]));
         let frame_name = arm["frame"].as_str().unwrap();
-        let frame_from_com = Pose::from_parts(Translation3::from(vec3(&xyz)), rotation_from_rpy([rpy[0], rpy[1], rpy[2]]));
-        let loaded = bare.with_payload(&Payload::uniform_box(frame_name, frame_from_com, p["mass"].as_f64().unwrap(), vec3(&size))).unwrap();
+        let frame_from_com =
+            Pose::from_parts(Translation3::from(vec3(&xyz)), rotation_from_rpy([rpy[0], rpy[1], rpy[2]]));
+        let loaded = bare
+            .with_payload(&Payload::uniform_box(frame_name, frame_from_com, p["mass"].as_f64().unwrap(), vec3(&size)))
+            .unwrap();
         for c in arm["cases"].as_array().unwrap() {
             let chain: Chain = if c["payload"].as_bool().unwrap() { loaded.clone() } else { bare.clone() };
             let chain = if c["gravity"].as_bool().unwrap() { chain } else { chain.with_gravity(Vector3::zeros()) };
@@ -57,7 +65,11 @@ fn check_tree(tree: &RobotTree, label: &str) {
             assert!(rel_err(pose.translation.vector.as_slice(), &f(&c["position"])) <= TOL, "{ctx}: position");
             let rot: Matrix3<f64> = *pose.rotation.matrix();
             assert!(rel_err(rot.transpose().as_slice(), &f(&c["rotation"])) <= TOL, "{ctx}: rotation");
-            for (key, rf) in [("world", ReferenceFrame::World), ("local", ReferenceFrame::Local), ("local_world_aligned", ReferenceFrame::LocalWorldAligned)] {
+            for (key, rf) in [
+                ("world", ReferenceFrame::World),
+                ("local", ReferenceFrame::Local),
+                ("local_world_aligned", ReferenceFrame::LocalWorldAligned),
+            ] {
                 let j = frame_jacobian(&chain, &mut d, &q, frame, rf).transpose();
                 let e = rel_err(j.as_slice(), &f(&c["J"][key]));
                 assert!(e <= TOL, "{ctx}: J {key} differs by {e:e}");

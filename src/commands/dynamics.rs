@@ -43,7 +43,17 @@ pub struct DynamicsArgs {
 
 const DIRECTION: [&str; 6] = ["ux", "uy", "uz", "wx", "wy", "wz"];
 
+/// Refuse an output path whose directory does not exist, before any work is done.
+pub fn check_output_dir(path: &std::path::Path) -> Result<(), BadInput> {
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    if !dir.is_dir() {
+        return Err(BadInput(format!("cannot write {}: directory {} does not exist", path.display(), dir.display())));
+    }
+    Ok(())
+}
+
 pub fn run(args: &DynamicsArgs) -> anyhow::Result<usize> {
+    check_output_dir(&args.output)?;
     let tree = RobotTree::from_file(&args.urdf)?;
     let tip = format!("{}_gripper", args.arm);
     let frame_name = args.frame.clone().unwrap_or_else(|| tip.clone());
@@ -53,7 +63,8 @@ pub fn run(args: &DynamicsArgs) -> anyhow::Result<usize> {
     chain.frame_id(&frame_name)?;
     if let Some(p) = &args.payload {
         let frame_from_com = Pose::from_parts(Translation3::from(Vector3::from(p.xyz)), rotation_from_rpy(p.rpy));
-        chain = chain.with_payload(&Payload::uniform_box(&frame_name, frame_from_com, p.mass, Vector3::from(p.size)))?;
+        chain =
+            chain.with_payload(&Payload::uniform_box(&frame_name, frame_from_com, p.mass, Vector3::from(p.size)))?;
     }
     let frame = chain.frame_id(&frame_name)?;
     let joints: Vec<String> = chain.joint_names().iter().map(|s| s.to_string()).collect();
@@ -95,7 +106,9 @@ pub fn run(args: &DynamicsArgs) -> anyhow::Result<usize> {
     for prefix in ["q_", "v_", "a_"] {
         for j in &joints {
             let name = format!("{prefix}{j}");
-            let idx = *col.get(name.as_str()).ok_or_else(|| BadInput(format!("{}: missing column '{name}'", input.display())))?;
+            let idx = *col
+                .get(name.as_str())
+                .ok_or_else(|| BadInput(format!("{}: missing column '{name}'", input.display())))?;
             state_cols.push(idx);
         }
     }
@@ -103,7 +116,11 @@ pub fn run(args: &DynamicsArgs) -> anyhow::Result<usize> {
     let has_u = present.iter().all(|&p| p);
     if !has_u && present.iter().any(|&p| p) {
         let missing: Vec<&str> = DIRECTION.iter().zip(&present).filter(|(_, &p)| !p).map(|(c, _)| *c).collect();
-        bail!(BadInput(format!("{}: a direction needs all of ux,uy,uz,wx,wy,wz; missing {}", input.display(), missing.join(","))));
+        bail!(BadInput(format!(
+            "{}: a direction needs all of ux,uy,uz,wx,wy,wz; missing {}",
+            input.display(),
+            missing.join(",")
+        )));
     }
     let u_cols: Vec<usize> = if has_u { DIRECTION.iter().map(|c| col[c]).collect() } else { vec![] };
 
@@ -125,10 +142,13 @@ pub fn run(args: &DynamicsArgs) -> anyhow::Result<usize> {
         let record = record.map_err(|e| BadInput(format!("{}: row {row}: {e}", input.display())))?;
         let cell = |i: usize| -> Result<f64, BadInput> {
             let s = record.get(i).unwrap_or("");
-            s.parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| BadInput(format!("{}: row {row}, column '{}': '{s}' is not a finite number", input.display(), header[i])))
+            s.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
+                BadInput(format!(
+                    "{}: row {row}, column '{}': '{s}' is not a finite number",
+                    input.display(),
+                    header[i]
+                ))
+            })
         };
         let vals: Vec<f64> = state_cols.iter().map(|&i| cell(i)).collect::<Result<_, _>>()?;
         let (q, rest) = vals.split_at(n);

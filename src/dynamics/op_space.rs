@@ -20,7 +20,8 @@ pub fn op_space_inertia_inverse(chain: &Chain, data: &mut Data, q: &[f64], frame
 }
 
 pub(crate) fn lambda_inverse_after(data: &Data) -> Matrix6<f64> {
-    let chol = Cholesky::new(data.mass_matrix.clone()).expect("the mass matrix of a chain with positive masses is positive definite");
+    let chol = Cholesky::new(data.mass_matrix.clone())
+        .expect("the mass matrix of a chain with positive masses is positive definite");
     let mut y = data.jacobian.transpose();
     chol.l_dirty().solve_lower_triangular_mut(&mut y);
     let li = y.transpose() * &y;

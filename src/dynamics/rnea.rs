@@ -41,7 +41,8 @@ pub fn nonlinear_effects<'d>(chain: &Chain, data: &'d mut Data, q: &[f64], v: &[
 pub(crate) fn rnea_after_fk(chain: &Chain, data: &mut Data, v: &[f64], a: &[f64], with_gravity: bool) {
     let n = chain.nv();
     assert!(v.len() == n && a.len() == n, "v and a need {n} entries, got {} and {}", v.len(), a.len());
-    let base_acc = Motion::new(if with_gravity { -chain.gravity } else { nalgebra::Vector3::zeros() }, nalgebra::Vector3::zeros());
+    let base_acc =
+        Motion::new(if with_gravity { -chain.gravity } else { nalgebra::Vector3::zeros() }, nalgebra::Vector3::zeros());
     for (i, body) in chain.bodies.iter().enumerate() {
         let x = &data.parent_from_body[i];
         let (vp, ap) = match body.parent {

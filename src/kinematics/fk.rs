@@ -11,13 +11,29 @@ use crate::spatial::Pose;
 pub(crate) fn update_placements(chain: &Chain, data: &mut Data, q: &[f64]) {
     assert_eq!(q.len(), chain.nv(), "q has {} entries, the chain has {} joints", q.len(), chain.nv());
     for (i, body) in chain.bodies.iter().enumerate() {
-        let rot = Rotation3::from_axis_angle(&Unit::new_unchecked(body.axis), q[i]);
-        let parent_from_body = body.parent_from_joint * Pose::from_parts(nalgebra::Translation3::identity(), rot);
+        let parent_from_body = joint_placement(body, q[i]);
         data.parent_from_body[i] = parent_from_body;
         data.base_from_body[i] = match body.parent {
             Some(p) => data.base_from_body[p] * parent_from_body,
             None => parent_from_body,
         };
+    }
+}
+
+/// `parent_from_body = parent_from_joint · Rot(axis, q)`, with a fast path for
+/// z axes (every Baxter joint): `R₀·Rz(q)` only mixes R₀'s first two columns.
+#[inline]
+fn joint_placement(body: &crate::model::Body, q: f64) -> Pose {
+    let x0 = &body.parent_from_joint;
+    if body.axis == nalgebra::Vector3::z() {
+        let (s, c) = q.sin_cos();
+        let r0 = x0.rotation.matrix();
+        let (c0, c1) = (r0.column(0), r0.column(1));
+        let m = nalgebra::Matrix3::from_columns(&[c0 * c + c1 * s, c1 * c - c0 * s, r0.column(2).into_owned()]);
+        Pose::from_parts(x0.translation, Rotation3::from_matrix_unchecked(m))
+    } else {
+        let rot = Rotation3::from_axis_angle(&Unit::new_unchecked(body.axis), q);
+        x0 * Pose::from_parts(nalgebra::Translation3::identity(), rot)
     }
 }
 

@@ -24,7 +24,13 @@ pub enum ReferenceFrame {
 ///
 /// For a revolute joint j with base-frame axis `z_j` through `p_j`, the
 /// LOCAL_WORLD_ALIGNED column at frame origin `p` is `[z_j × (p − p_j); z_j]`.
-pub fn frame_jacobian<'d>(chain: &Chain, data: &'d mut Data, q: &[f64], frame: usize, rf: ReferenceFrame) -> &'d nalgebra::Matrix6xX<f64> {
+pub fn frame_jacobian<'d>(
+    chain: &Chain,
+    data: &'d mut Data,
+    q: &[f64],
+    frame: usize,
+    rf: ReferenceFrame,
+) -> &'d nalgebra::Matrix6xX<f64> {
     update_placements(chain, data, q);
     jacobian_after_fk(chain, data, frame, rf);
     &data.jacobian

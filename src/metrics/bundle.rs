@@ -32,7 +32,15 @@ pub struct WaypointMetrics {
 
 /// Compute `J`, `M`, `Λ⁻¹`, `a²`, `m_e` and `τ` at `(q, v, a)` for frame `frame`
 /// and unit direction `u` (`[v; ω]`, base basis).
-pub fn waypoint_bundle(chain: &Chain, data: &mut Data, q: &[f64], v: &[f64], a: &[f64], frame: usize, u: &Vector6<f64>) -> WaypointMetrics {
+pub fn waypoint_bundle(
+    chain: &Chain,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    frame: usize,
+    u: &Vector6<f64>,
+) -> WaypointMetrics {
     update_placements(chain, data, q);
     let pose = placement_after_fk(chain, data, frame);
     jacobian_after_fk(chain, data, frame, ReferenceFrame::LocalWorldAligned);

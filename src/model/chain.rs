@@ -68,7 +68,12 @@ impl Payload {
     /// A uniform solid box of edge lengths `size` whose centre frame is `frame_from_com`.
     #[must_use]
     pub fn uniform_box(frame: &str, frame_from_com: Pose, mass: f64, size: Vector3<f64>) -> Self {
-        Payload { frame: frame.to_string(), frame_from_com, mass, inertia_com: SpatialInertia::uniform_box(mass, size).inertia_com() }
+        Payload {
+            frame: frame.to_string(),
+            frame_from_com,
+            mass,
+            inertia_com: SpatialInertia::uniform_box(mass, size).inertia_com(),
+        }
     }
 }
 
@@ -97,8 +102,12 @@ pub struct Chain {
 
 fn locked_motion(kind: JointKind, axis: &Unit<Vector3<f64>>, value: f64) -> Pose {
     match kind {
-        JointKind::Revolute | JointKind::Continuous => Pose::from_parts(Translation3::identity(), nalgebra::Rotation3::from_axis_angle(axis, value)),
-        JointKind::Prismatic => Pose::from_parts(Translation3::from(axis.into_inner() * value), nalgebra::Rotation3::identity()),
+        JointKind::Revolute | JointKind::Continuous => {
+            Pose::from_parts(Translation3::identity(), nalgebra::Rotation3::from_axis_angle(axis, value))
+        }
+        JointKind::Prismatic => {
+            Pose::from_parts(Translation3::from(axis.into_inner() * value), nalgebra::Rotation3::identity())
+        }
         JointKind::Fixed | JointKind::Floating | JointKind::Planar => Pose::identity(),
     }
 }
@@ -106,9 +115,16 @@ fn locked_motion(kind: JointKind, axis: &Unit<Vector3<f64>>, value: f64) -> Pose
 impl Chain {
     /// Cut the chain `base -> tip` out of `tree`.
     pub fn new(tree: &RobotTree, base: &str, tip: &str, options: &ChainOptions) -> Result<Chain> {
-        let err = |reason: String| Error::InvalidChain { path: tree.source.clone(), base: base.into(), tip: tip.into(), reason };
-        let base_id = tree.link_id(base).ok_or_else(|| Error::UnknownFrame { path: tree.source.clone(), name: base.into() })?;
-        let tip_id = tree.link_id(tip).ok_or_else(|| Error::UnknownFrame { path: tree.source.clone(), name: tip.into() })?;
+        let err = |reason: String| Error::InvalidChain {
+            path: tree.source.clone(),
+            base: base.into(),
+            tip: tip.into(),
+            reason,
+        };
+        let base_id =
+            tree.link_id(base).ok_or_else(|| Error::UnknownFrame { path: tree.source.clone(), name: base.into() })?;
+        let tip_id =
+            tree.link_id(tip).ok_or_else(|| Error::UnknownFrame { path: tree.source.clone(), name: tip.into() })?;
 
         // Joints from base down to tip.
         let mut path = Vec::new();
@@ -134,7 +150,9 @@ impl Chain {
                 (None, None) => 0.0,
             };
             if let Some(lim) = joint.limit {
-                if !matches!(joint.kind, JointKind::Continuous) && !(lim.lower - 1e-12..=lim.upper + 1e-12).contains(&value) {
+                if !matches!(joint.kind, JointKind::Continuous)
+                    && !(lim.lower - 1e-12..=lim.upper + 1e-12).contains(&value)
+                {
                     return Err(Error::InvalidJoint {
                         at: tree.at(joint.line),
                         joint: joint.name.clone(),
@@ -143,19 +161,31 @@ impl Chain {
                 }
             }
             if !value.is_finite() {
-                return Err(Error::InvalidJoint { at: tree.at(joint.line), joint: joint.name.clone(), reason: format!("locked value {value} is not finite") });
+                return Err(Error::InvalidJoint {
+                    at: tree.at(joint.line),
+                    joint: joint.name.clone(),
+                    reason: format!("locked value {value} is not finite"),
+                });
             }
             Ok(value)
         };
 
         let mut is_coordinate = vec![None; tree.joints.len()];
-        for (k, &j) in path.iter().filter(|&&j| matches!(tree.joints[j].kind, JointKind::Revolute | JointKind::Continuous)).enumerate() {
+        for (k, &j) in path
+            .iter()
+            .filter(|&&j| matches!(tree.joints[j].kind, JointKind::Revolute | JointKind::Continuous))
+            .enumerate()
+        {
             is_coordinate[j] = Some(k);
         }
         for &j in &path {
             if matches!(tree.joints[j].kind, JointKind::Floating | JointKind::Planar) {
                 let joint = &tree.joints[j];
-                return Err(Error::InvalidJoint { at: tree.at(joint.line), joint: joint.name.clone(), reason: format!("{:?} joints cannot be part of a chain", joint.kind).to_lowercase() });
+                return Err(Error::InvalidJoint {
+                    at: tree.at(joint.line),
+                    joint: joint.name.clone(),
+                    reason: format!("{:?} joints cannot be part of a chain", joint.kind).to_lowercase(),
+                });
             }
         }
 
@@ -174,7 +204,8 @@ impl Chain {
                     placement[c] = Pose::identity();
                 } else {
                     owner[c] = owner[l];
-                    placement[c] = placement[l] * joint.origin * locked_motion(joint.kind, &joint.axis, locked_value(j)?);
+                    placement[c] =
+                        placement[l] * joint.origin * locked_motion(joint.kind, &joint.axis, locked_value(j)?);
                 }
                 stack.push(c);
             }
@@ -189,8 +220,17 @@ impl Chain {
         let mut bodies = Vec::new();
         for &j in path.iter().filter(|&&j| is_coordinate[j].is_some()) {
             let joint = &tree.joints[j];
-            let limit = joint.limit.unwrap_or(Limit { lower: f64::NEG_INFINITY, upper: f64::INFINITY, effort: f64::INFINITY, velocity: f64::INFINITY });
-            let limit = if joint.kind == JointKind::Continuous { Limit { lower: f64::NEG_INFINITY, upper: f64::INFINITY, ..limit } } else { limit };
+            let limit = joint.limit.unwrap_or(Limit {
+                lower: f64::NEG_INFINITY,
+                upper: f64::INFINITY,
+                effort: f64::INFINITY,
+                velocity: f64::INFINITY,
+            });
+            let limit = if joint.kind == JointKind::Continuous {
+                Limit { lower: f64::NEG_INFINITY, upper: f64::INFINITY, ..limit }
+            } else {
+                limit
+            };
             bodies.push(Body {
                 joint_name: joint.name.clone(),
                 parent: owner[joint.parent],
@@ -218,7 +258,10 @@ impl Chain {
         // Every moving body must have a positive-definite spatial inertia: then kinetic energy
         // vanishes only for v = 0, so M(q) is positive definite at every q (crba, op_space rely on it).
         for b in &bodies {
-            if b.inertia.mass <= 0.0 || check_inertia(&b.inertia.inertia_com()).is_err() || b.inertia.inertia_com().iter().all(|&x| x == 0.0) {
+            if b.inertia.mass <= 0.0
+                || check_inertia(&b.inertia.inertia_com()).is_err()
+                || b.inertia.inertia_com().iter().all(|&x| x == 0.0)
+            {
                 return Err(err(format!(
                     "the body moved by joint '{}' (links {}) has mass {} and no positive-definite inertia: the mass matrix would be singular",
                     b.joint_name,
@@ -247,7 +290,10 @@ impl Chain {
 
     /// Index of a frame by name.
     pub fn frame_id(&self, name: &str) -> Result<usize> {
-        self.frame_index.get(name).copied().ok_or_else(|| Error::UnknownFrame { path: self.source.clone(), name: name.into() })
+        self.frame_index
+            .get(name)
+            .copied()
+            .ok_or_else(|| Error::UnknownFrame { path: self.source.clone(), name: name.into() })
     }
 
     /// Names of the coordinates' joints, in order.
@@ -279,15 +325,22 @@ impl Chain {
         }
         check_inertia(&payload.inertia_com).map_err(bad)?;
         if payload.frame_from_com.translation.vector.iter().any(|x| !x.is_finite()) {
-            return Err(bad(format!("offset is not finite: {:?}", payload.frame_from_com.translation.vector.as_slice())));
+            return Err(bad(format!(
+                "offset is not finite: {:?}",
+                payload.frame_from_com.translation.vector.as_slice()
+            )));
         }
         let f = &self.frames[self.frame_id(&payload.frame)?];
         let Some(body) = f.body else {
-            return Err(bad(format!("frame '{}' is fixed to the base '{}', a payload there has no effect", payload.frame, self.base_link)));
+            return Err(bad(format!(
+                "frame '{}' is fixed to the base '{}', a payload there has no effect",
+                payload.frame, self.base_link
+            )));
         };
         let body_from_com = f.body_from_frame * payload.frame_from_com;
         let mut out = self.clone();
-        out.bodies[body].inertia += SpatialInertia::from_com(payload.mass, Vector3::zeros(), payload.inertia_com).to_parent(&body_from_com);
+        out.bodies[body].inertia +=
+            SpatialInertia::from_com(payload.mass, Vector3::zeros(), payload.inertia_com).to_parent(&body_from_com);
         out.frame_index.insert("payload".into(), out.frames.len());
         out.frames.push(Frame { name: "payload".into(), body: Some(body), body_from_frame: body_from_com });
         Ok(out)

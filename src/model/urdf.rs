@@ -65,11 +65,20 @@ pub struct Joint {
 /// Primitive or mesh geometry of a visual or collision element.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Geometry {
-    Box { size: Vector3<f64> },
+    Box {
+        size: Vector3<f64>,
+    },
     /// Axis along the shape frame's z.
-    Cylinder { radius: f64, length: f64 },
-    Sphere { radius: f64 },
-    Mesh { filename: String },
+    Cylinder {
+        radius: f64,
+        length: f64,
+    },
+    Sphere {
+        radius: f64,
+    },
+    Mesh {
+        filename: String,
+    },
 }
 
 /// A visual or collision shape attached to a link.
@@ -197,13 +206,21 @@ fn scan_xml(text: &str, source: &str) -> Result<XmlFacts> {
         match node.tag_name().name() {
             "link" => {
                 if facts.link_line.insert(name.clone(), line).is_some() {
-                    return Err(Error::InvalidLink { at: format!("{source}:{line}"), link: name, reason: "defined twice".into() });
+                    return Err(Error::InvalidLink {
+                        at: format!("{source}:{line}"),
+                        link: name,
+                        reason: "defined twice".into(),
+                    });
                 }
                 facts.has_inertial.insert(name, has("inertial"));
             }
             "joint" => {
                 if facts.joint_line.insert(name.clone(), line).is_some() {
-                    return Err(Error::InvalidJoint { at: format!("{source}:{line}"), joint: name, reason: "defined twice".into() });
+                    return Err(Error::InvalidJoint {
+                        at: format!("{source}:{line}"),
+                        joint: name,
+                        reason: "defined twice".into(),
+                    });
                 }
                 facts.has_limit.insert(name, has("limit"));
             }
@@ -257,11 +274,8 @@ pub fn check_inertia(i: &Matrix3<f64>) -> std::result::Result<(), String> {
 
 fn build_tree(robot: urdf_rs::Robot, text: &str, source: &str, facts: &XmlFacts) -> Result<RobotTree> {
     let at = |line: u32| if line > 0 { format!("{source}:{line}") } else { source.to_string() };
-    let materials: HashMap<String, [f64; 4]> = robot
-        .materials
-        .iter()
-        .filter_map(|m| m.color.as_ref().map(|c| (m.name.clone(), c.rgba.0)))
-        .collect();
+    let materials: HashMap<String, [f64; 4]> =
+        robot.materials.iter().filter_map(|m| m.color.as_ref().map(|c| (m.name.clone(), c.rgba.0))).collect();
 
     let mut links = Vec::with_capacity(robot.links.len());
     let mut link_index = HashMap::new();
@@ -295,7 +309,11 @@ fn build_tree(robot: urdf_rs::Robot, text: &str, source: &str, facts: &XmlFacts)
         };
         let shape = |origin: &urdf_rs::Pose, g: &urdf_rs::Geometry, rgba: Option<[f64; 4]>| -> Result<Shape> {
             if !finite3(&origin.xyz.0) || !finite3(&origin.rpy.0) {
-                return Err(bad(format!("shape origin is not finite: xyz {} rpy {}", fmt3(&origin.xyz.0), fmt3(&origin.rpy.0))));
+                return Err(bad(format!(
+                    "shape origin is not finite: xyz {} rpy {}",
+                    fmt3(&origin.xyz.0),
+                    fmt3(&origin.rpy.0)
+                )));
             }
             let geometry = match g {
                 urdf_rs::Geometry::Box { size } => Geometry::Box { size: Vector3::from(size.0) },
@@ -307,7 +325,9 @@ fn build_tree(robot: urdf_rs::Robot, text: &str, source: &str, facts: &XmlFacts)
             };
             let dims_ok = match &geometry {
                 Geometry::Box { size } => size.iter().all(|x| x.is_finite() && *x >= 0.0),
-                Geometry::Cylinder { radius, length } => radius.is_finite() && length.is_finite() && *radius >= 0.0 && *length >= 0.0,
+                Geometry::Cylinder { radius, length } => {
+                    radius.is_finite() && length.is_finite() && *radius >= 0.0 && *length >= 0.0
+                }
                 Geometry::Sphere { radius } => radius.is_finite() && *radius >= 0.0,
                 Geometry::Mesh { .. } => true,
             };
@@ -318,7 +338,10 @@ fn build_tree(robot: urdf_rs::Robot, text: &str, source: &str, facts: &XmlFacts)
         };
         let mut visuals = Vec::new();
         for v in &l.visual {
-            let rgba = v.material.as_ref().and_then(|m| m.color.as_ref().map(|c| c.rgba.0).or_else(|| materials.get(&m.name).copied()));
+            let rgba = v
+                .material
+                .as_ref()
+                .and_then(|m| m.color.as_ref().map(|c| c.rgba.0).or_else(|| materials.get(&m.name).copied()));
             visuals.push(shape(&v.origin, &v.geometry, rgba)?);
         }
         let mut collisions = Vec::new();
@@ -350,8 +373,12 @@ fn build_tree(robot: urdf_rs::Robot, text: &str, source: &str, facts: &XmlFacts)
             urdf_rs::JointType::Planar => JointKind::Planar,
             urdf_rs::JointType::Spherical => return Err(bad("spherical joints are not supported".into())),
         };
-        let parent = *link_index.get(&j.parent.link).ok_or_else(|| bad(format!("parent link '{}' does not exist", j.parent.link)))?;
-        let child = *link_index.get(&j.child.link).ok_or_else(|| bad(format!("child link '{}' does not exist", j.child.link)))?;
+        let parent = *link_index
+            .get(&j.parent.link)
+            .ok_or_else(|| bad(format!("parent link '{}' does not exist", j.parent.link)))?;
+        let child = *link_index
+            .get(&j.child.link)
+            .ok_or_else(|| bad(format!("child link '{}' does not exist", j.child.link)))?;
         if parent == child {
             return Err(bad(format!("parent and child are the same link '{}'", j.parent.link)));
         }
@@ -363,7 +390,11 @@ fn build_tree(robot: urdf_rs::Robot, text: &str, source: &str, facts: &XmlFacts)
             )));
         }
         if !finite3(&j.origin.xyz.0) || !finite3(&j.origin.rpy.0) {
-            return Err(bad(format!("origin is not finite: xyz {} rpy {}", fmt3(&j.origin.xyz.0), fmt3(&j.origin.rpy.0))));
+            return Err(bad(format!(
+                "origin is not finite: xyz {} rpy {}",
+                fmt3(&j.origin.xyz.0),
+                fmt3(&j.origin.rpy.0)
+            )));
         }
         let axis_raw = Vector3::from(j.axis.xyz.0);
         let moving = !matches!(kind, JointKind::Fixed);
@@ -383,7 +414,9 @@ fn build_tree(robot: urdf_rs::Robot, text: &str, source: &str, facts: &XmlFacts)
                 return Err(bad(format!("a {kind:?} joint needs a <limit> element").to_lowercase()));
             }
             let l = &j.limit;
-            for (field, value) in [("lower", l.lower), ("upper", l.upper), ("effort", l.effort), ("velocity", l.velocity)] {
+            for (field, value) in
+                [("lower", l.lower), ("upper", l.upper), ("effort", l.effort), ("velocity", l.velocity)]
+            {
                 if !value.is_finite() {
                     return Err(bad(format!("limit {field} is not finite: {value}")));
                 }
@@ -392,7 +425,10 @@ fn build_tree(robot: urdf_rs::Robot, text: &str, source: &str, facts: &XmlFacts)
                 return Err(bad(format!("lower limit {} is above upper limit {}", l.lower, l.upper)));
             }
             if l.effort < 0.0 || l.velocity < 0.0 {
-                return Err(bad(format!("effort {} and velocity {} limits must not be negative", l.effort, l.velocity)));
+                return Err(bad(format!(
+                    "effort {} and velocity {} limits must not be negative",
+                    l.effort, l.velocity
+                )));
             }
             Some(Limit { lower: l.lower, upper: l.upper, effort: l.effort, velocity: l.velocity })
         } else {
@@ -430,7 +466,11 @@ fn build_tree(robot: urdf_rs::Robot, text: &str, source: &str, facts: &XmlFacts)
     for j in &joints {
         if let Some((master, _, _)) = &j.mimic {
             if !joint_index.contains_key(master) {
-                return Err(Error::InvalidJoint { at: at(j.line), joint: j.name.clone(), reason: format!("mimics unknown joint '{master}'") });
+                return Err(Error::InvalidJoint {
+                    at: at(j.line),
+                    joint: j.name.clone(),
+                    reason: format!("mimics unknown joint '{master}'"),
+                });
             }
         }
     }
@@ -438,12 +478,21 @@ fn build_tree(robot: urdf_rs::Robot, text: &str, source: &str, facts: &XmlFacts)
     let roots: Vec<usize> = (0..links.len()).filter(|&l| parent_joint[l].is_none()).collect();
     let root = match roots.as_slice() {
         [r] => *r,
-        [] => return Err(Error::InvalidTree { path: source.into(), reason: "no root link: the joints form a cycle".into() }),
+        [] => {
+            return Err(Error::InvalidTree {
+                path: source.into(),
+                reason: "no root link: the joints form a cycle".into(),
+            })
+        }
         many => {
             let names: Vec<&str> = many.iter().map(|&l| links[l].name.as_str()).collect();
             return Err(Error::InvalidTree {
                 path: source.into(),
-                reason: format!("{} root links (links without a parent joint): {}; exactly one is required", many.len(), names.join(", ")),
+                reason: format!(
+                    "{} root links (links without a parent joint): {}; exactly one is required",
+                    many.len(),
+                    names.join(", ")
+                ),
             });
         }
     };
@@ -457,7 +506,10 @@ fn build_tree(robot: urdf_rs::Robot, text: &str, source: &str, facts: &XmlFacts)
     if let Some(l) = seen.iter().position(|s| !s) {
         return Err(Error::InvalidTree {
             path: source.into(),
-            reason: format!("link '{}' is on a cycle of joints (not reachable from root '{}')", links[l].name, links[root].name),
+            reason: format!(
+                "link '{}' is on a cycle of joints (not reachable from root '{}')",
+                links[l].name, links[root].name
+            ),
         });
     }
 

@@ -1,0 +1,95 @@
+//! Every file in tests/corpus/ is rejected with a message naming the problem,
+//! by the library and by the real binary (exit 2, no panic, no output file).
+
+mod common;
+
+use assert_cmd::Command;
+use common::repo;
+use postgrasp::model::{Chain, ChainOptions, RobotTree};
+
+fn corpus(dir: &str) -> Vec<(String, String, Vec<String>)> {
+    let mut out = Vec::new();
+    let mut entries: Vec<_> =
+        std::fs::read_dir(repo(&format!("tests/corpus/{dir}"))).unwrap().map(|e| e.unwrap().path()).collect();
+    entries.sort();
+    for path in entries {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let first = text.lines().next().unwrap();
+        let spec = first.split("expect:").nth(1).unwrap_or_else(|| panic!("{} lacks an expect: line", path.display()));
+        let spec = spec.trim_end_matches("-->").trim_end_matches('#').trim();
+        let expect = spec.split('|').map(|s| s.trim().to_string()).collect();
+        out.push((path.display().to_string(), text, expect));
+    }
+    assert!(!out.is_empty());
+    out
+}
+
+fn load(path: &str) -> Result<Chain, postgrasp::Error> {
+    let tree = RobotTree::from_file(path)?;
+    Chain::new(&tree, "base", "left_gripper", &ChainOptions::default())
+}
+
+#[test]
+fn bad_urdfs_are_rejected_by_the_library() {
+    for (path, _, expect) in corpus("urdf") {
+        let err = load(&path).expect_err(&path).to_string();
+        assert!(err.contains(&path), "{path}: message does not name the file: {err}");
+        for e in &expect {
+            assert!(err.contains(e.as_str()), "{path}: message lacks '{e}': {err}");
+        }
+    }
+}
+
+fn input_csv(dir: &std::path::Path) -> std::path::PathBuf {
+    let joints = ["left_s0", "left_s1", "left_e0", "left_e1", "left_w0", "left_w1", "left_w2"];
+    let header: Vec<String> =
+        ["q_", "v_", "a_"].iter().flat_map(|p| joints.iter().map(move |j| format!("{p}{j}"))).collect();
+    let path = dir.join("in.csv");
+    std::fs::write(&path, format!("{}\n{}\n", header.join(","), vec!["0.1"; 21].join(","))).unwrap();
+    path
+}
+
+#[test]
+fn bad_urdfs_are_rejected_by_the_binary() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = input_csv(dir.path());
+    for (path, _, expect) in corpus("urdf") {
+        let out = dir.path().join("out.csv");
+        let assert = Command::cargo_bin("postgrasp")
+            .unwrap()
+            .args(["dynamics", "--urdf", &path, "--input"])
+            .arg(&input)
+            .arg("--output")
+            .arg(&out)
+            .assert();
+        let output = assert.get_output();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{path}: exit code, stderr: {stderr}");
+        assert!(!stderr.contains("panicked"), "{path}: {stderr}");
+        for e in &expect {
+            assert!(stderr.contains(e.as_str()), "{path}: stderr lacks '{e}': {stderr}");
+        }
+        assert!(!out.exists(), "{path}: left an output file");
+        assert!(!dir.path().join("out.csv.tmp").exists());
+    }
+}
+
+#[test]
+fn unreadable_urdf_is_named() {
+    let err = load("/nonexistent/robot.urdf").unwrap_err().to_string();
+    assert!(err.contains("/nonexistent/robot.urdf") && err.contains("cannot read"), "{err}");
+}
+
+#[test]
+fn arm_whose_joints_are_missing() {
+    // A valid URDF without Baxter's arm: the chain base -> left_gripper cannot be built.
+    let text = "<robot name='r'><link name='base'/><link name='torso'/><joint name='t' type='fixed'><parent link='base'/><child link='torso'/></joint></robot>";
+    let tree = RobotTree::from_urdf_str(text, "small.urdf").unwrap();
+    let err = Chain::new(&tree, "base", "left_gripper", &ChainOptions::default()).unwrap_err().to_string();
+    assert!(err.contains("small.urdf") && err.contains("'left_gripper'"), "{err}");
+    // A massless moving body would make M singular: refused when the chain is built.
+    let text = "<robot name='r'><link name='base'/><link name='l'/><joint name='j' type='continuous'><parent link='base'/><child link='l'/><axis xyz='0 0 1'/></joint></robot>";
+    let tree = RobotTree::from_urdf_str(text, "massless.urdf").unwrap();
+    let err = Chain::new(&tree, "base", "l", &ChainOptions::default()).unwrap_err().to_string();
+    assert!(err.contains("joint 'j'") && err.contains("singular"), "{err}");
+}

@@ -1,0 +1,171 @@
+//! `postgrasp dynamics` through the real binary: Pinocchio's states in, the
+//! output columns compared with Pinocchio's values (tests/fixtures), with and
+//! without the payload flags; bad CSVs give an error naming row and column.
+
+mod common;
+
+use std::collections::HashMap;
+
+use assert_cmd::Command;
+use common::*;
+use serde_json::Value;
+
+fn nums(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|x| match x {
+            Value::Array(r) => r.iter().map(|y| y.as_f64().unwrap()).collect::<Vec<_>>(),
+            o => vec![o.as_f64().unwrap()],
+        })
+        .collect()
+}
+
+fn run(args: &[&str], input: &std::path::Path, output: &std::path::Path) -> std::process::Output {
+    Command::cargo_bin("postgrasp")
+        .unwrap()
+        .current_dir(repo("."))
+        .arg("dynamics")
+        .args(args)
+        .arg("--input")
+        .arg(input)
+        .arg("--output")
+        .arg(output)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn dynamics_round_trip_matches_pinocchio() {
+    let fixture: Value =
+        serde_json::from_str(&std::fs::read_to_string(repo("tests/fixtures/pinocchio_baxter.json")).unwrap()).unwrap();
+    let arm = &fixture["arms"]["left"];
+    let joints: Vec<&str> = arm["joints"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();
+    let p = &fixture["payload"];
+    let csv3 = |v: &Value| nums(v).iter().map(|x| format!("{x:e}")).collect::<Vec<_>>().join(",");
+    let dir = tempfile::tempdir().unwrap();
+    for (with_payload, gravity) in [(false, true), (true, true), (false, false), (true, false)] {
+        let cases: Vec<&Value> = arm["cases"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|c| c["payload"].as_bool() == Some(with_payload) && c["gravity"].as_bool() == Some(gravity))
+            .collect();
+        assert!(!cases.is_empty());
+        let mut header: Vec<String> = vec!["label".into()];
+        for pre in ["q_", "v_", "a_"] {
+            header.extend(joints.iter().map(|j| format!("{pre}{j}")));
+        }
+        header.extend(["ux", "uy", "uz", "wx", "wy", "wz"].map(String::from));
+        let mut text = header.join(",") + "\n";
+        for (k, c) in cases.iter().enumerate() {
+            let row: Vec<String> = std::iter::once(format!("case{k}"))
+                .chain(["q", "v", "a", "u"].iter().flat_map(|key| nums(&c[*key])).map(|x| format!("{x:e}")))
+                .collect();
+            text += &(row.join(",") + "\n");
+        }
+        let input = dir.path().join("states.csv");
+        let output = dir.path().join("dyn.csv");
+        std::fs::write(&input, text).unwrap();
+        let mut args =
+            vec!["--urdf", "urdf/baxter.urdf", "--arm", "left", "--gravity", if gravity { "on" } else { "off" }];
+        let (mass, size, xyz, rpy) = (p["mass"].to_string(), csv3(&p["size"]), csv3(&p["xyz"]), csv3(&p["rpy"]));
+        if with_payload {
+            args.extend([
+                "--payload-mass",
+                &mass,
+                "--payload-box",
+                &size,
+                "--payload-xyz",
+                &xyz,
+                "--payload-rpy",
+                &rpy,
+            ]);
+        }
+        let out = run(&args, &input, &output);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let mut rd = csv::Reader::from_path(&output).unwrap();
+        let head: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
+        assert_eq!(&head[..header.len()], &header[..], "input columns come first");
+        let col: HashMap<&str, usize> = head.iter().enumerate().map(|(i, h)| (h.as_str(), i)).collect();
+        let rows: Vec<csv::StringRecord> = rd.records().map(|r| r.unwrap()).collect();
+        assert_eq!(rows.len(), cases.len());
+        for (row, c) in rows.iter().zip(&cases) {
+            let get = |name: &str| -> f64 { row[col[name]].parse().unwrap() };
+            assert_eq!(&row[0], row.get(0).unwrap(), "label passed through");
+            let tau: Vec<f64> = joints.iter().map(|j| get(&format!("tau_{j}"))).collect();
+            assert!(rel_err(&tau, &nums(&c["tau"])) <= 1e-9, "tau");
+            let g: Vec<f64> = joints.iter().map(|j| get(&format!("g_{j}"))).collect();
+            assert!(rel_err(&g, &nums(&c["g"])) <= 1e-9, "g");
+            let m: Vec<f64> =
+                (0..7).flat_map(|r| (0..7).map(move |cc| (r, cc))).map(|(r, cc)| get(&format!("M_{r}_{cc}"))).collect();
+            assert!(rel_err(&m, &nums(&c["M"])) <= 1e-9, "M");
+            let jac: Vec<f64> =
+                (0..6).flat_map(|r| (0..7).map(move |cc| (r, cc))).map(|(r, cc)| get(&format!("J_{r}_{cc}"))).collect();
+            assert!(rel_err(&jac, &nums(&c["J"]["local_world_aligned"])) <= 1e-9, "J");
+            assert!(rel_err(&[get("x"), get("y"), get("z")], &nums(&c["position"])) <= 1e-9, "position");
+            // Quaternion: unit, w >= 0, and the same rotation as Pinocchio's matrix.
+            let (qx, qy, qz, qw) = (get("qx"), get("qy"), get("qz"), get("qw"));
+            assert!(qw >= 0.0 && ((qx * qx + qy * qy + qz * qz + qw * qw) - 1.0).abs() < 1e-12);
+            let rot = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(qw, qx, qy, qz))
+                .to_rotation_matrix();
+            assert!(rel_err(rot.matrix().transpose().as_slice(), &nums(&c["rotation"])) <= 1e-9, "rotation");
+            assert!(rel_err(&[get("tov_a2")], &[c["tov_a2"].as_f64().unwrap()]) <= 1e-9, "a²");
+            assert!(rel_err(&[get("effective_mass")], &[c["effective_mass"].as_f64().unwrap()]) <= 1e-9, "m_e");
+            let effort: f64 = nums(&c["tau"]).iter().map(|t| t * t).sum();
+            assert!(rel_err(&[get("effort")], &[effort]) <= 1e-9, "effort");
+        }
+    }
+}
+
+#[test]
+fn dynamics_bad_csv_names_row_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let joints = ["left_s0", "left_s1", "left_e0", "left_e1", "left_w0", "left_w1", "left_w2"];
+    let header: Vec<String> =
+        ["q_", "v_", "a_"].iter().flat_map(|p| joints.iter().map(move |j| format!("{p}{j}"))).collect();
+    let good = vec!["0.1"; 21].join(",");
+    let mut bad_cell = vec!["0.1"; 21];
+    bad_cell[9] = "abc";
+    let cases = [
+        (
+            format!("{}\n{good}\n{}\n", header.join(","), bad_cell.join(",")),
+            vec!["row 3", "column 'v_left_e0'", "'abc'"],
+        ),
+        (
+            format!("{}\n{good}\n", header.join(",").replace("q_left_w2", "q_left_w9")),
+            vec!["column 'q_left_w9'", "names no joint"],
+        ),
+        (format!("{}\n{good}\n", header[1..].join(",")), vec!["missing column 'q_left_s0'"]),
+        (format!("{},ux,uy\n{good},1,0\n", header.join(",")), vec!["missing uz,wx,wy,wz"]),
+        (
+            format!("{}\n{}\n", header.join(","), good.replacen("0.1", "nan", 1)),
+            vec!["row 2", "q_left_s0", "not a finite number"],
+        ),
+    ];
+    for (text, expect) in cases {
+        let input = dir.path().join("in.csv");
+        let output = dir.path().join("out.csv");
+        std::fs::write(&input, &text).unwrap();
+        let out = run(&[], &input, &output);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(!stderr.contains("panicked"));
+        for e in expect {
+            assert!(stderr.contains(e), "lacks '{e}': {stderr}");
+        }
+        assert!(stderr.contains("in.csv"), "names the file: {stderr}");
+        assert!(!output.exists());
+    }
+    // Contradictory flags.
+    let input = dir.path().join("in.csv");
+    let out = run(&["--payload-mass", "0.4"], &input, &dir.path().join("o.csv"));
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--payload-box"));
+    // An output directory that does not exist.
+    std::fs::write(&input, format!("{}\n{good}\n", header.join(","))).unwrap();
+    let out = run(&[], &input, &dir.path().join("no/such/dir/o.csv"));
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("no/such/dir/o.csv") && !stderr.contains("panicked"), "{stderr}");
+}

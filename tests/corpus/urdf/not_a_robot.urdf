@@ -1,0 +1,2 @@
+<!-- expect: expected <robot> -->
+<model name="t"><link name="base"/></model>
