@@ -238,3 +238,31 @@ fn locked_fingers_follow_mimic() {
     assert!((dl.norm() - 0.02).abs() < 1e-12 && (dr.norm() - 0.02).abs() < 1e-12);
     assert!((dl + dr).norm() < 1e-12);
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    /// URDF damping (0.7 N·m·s/rad on every Baxter arm joint) adds exactly D·v when on.
+    #[test]
+    fn joint_damping_adds_d_v((q, v, a) in baxter_state()) {
+        let off = arm_chain(&project_tree(), "left");
+        let on = off.clone().with_joint_damping(true);
+        let tau_off = rnea(&off, &mut Data::new(&off), &q, &v, &a).clone();
+        let tau_on = rnea(&on, &mut Data::new(&on), &q, &v, &a).clone();
+        for i in 0..7 {
+            prop_assert!((tau_on[i] - tau_off[i] - 0.7 * v[i]).abs() <= 1e-12);
+        }
+    }
+
+    /// Forward dynamics through the Cholesky factor inverts inverse dynamics: a = M⁻¹(τ − nle).
+    #[test]
+    fn cholesky_solves_forward_dynamics((q, v, a) in baxter_state()) {
+        let chain = arm_chain(&project_tree(), "left");
+        let mut d = Data::new(&chain);
+        let tau = rnea(&chain, &mut d, &q, &v, &a).clone();
+        let nle = nonlinear_effects(&chain, &mut d, &q, &v).clone();
+        let chol = postgrasp::dynamics::mass_matrix_cholesky(&chain, &mut d, &q);
+        let acc = chol.solve(&(tau - nle));
+        prop_assert!((acc - dv(&a)).amax() <= 1e-9);
+    }
+}

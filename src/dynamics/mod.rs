@@ -5,6 +5,6 @@ pub mod crba;
 pub mod op_space;
 pub mod rnea;
 
-pub use crba::crba;
+pub use crba::{crba, mass_matrix_cholesky};
 pub use op_space::{op_space_inertia, op_space_inertia_inverse};
 pub use rnea::{gravity_torques, nonlinear_effects, rnea};
