@@ -70,8 +70,54 @@ pub enum Command {
         #[arg(long)]
         output: PathBuf,
     },
+    /// The paper pipeline: IK and the three post-grasp metrics for every task x grasp, compared per task.
+    Evaluate {
+        #[command(flatten)]
+        runs: RunSelection,
+        /// Output directory (waypoints/, report/).
+        #[arg(long, default_value = "recordings")]
+        out: PathBuf,
+        /// Compare grasps by the integral of each metric or by its L2 norm.
+        #[arg(long, value_enum, default_value = "integral")]
+        norm: NormArg,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+        /// Output format on stdout.
+        #[arg(long, value_enum, default_value = "text")]
+        format: Format,
+    },
     /// The paper's 3 tasks x 10 grasps (analytic metrics and simulation). Not yet implemented: prints what is.
     Sweep,
+}
+
+/// Which scene, tasks and grasps to run.
+#[derive(clap::Args, Debug, Clone)]
+pub struct RunSelection {
+    /// Scene file (default: the embedded scenes/paper.toml).
+    #[arg(long)]
+    scene: Option<PathBuf>,
+    /// Task file; repeat for several (default: the embedded paper tasks 1-3).
+    #[arg(long = "task")]
+    tasks: Vec<PathBuf>,
+    /// Grasp numbers, e.g. 1,6,10 (default: all of the scene's grasps).
+    #[arg(long, value_delimiter = ',')]
+    grasps: Option<Vec<usize>>,
+    /// Override the scene's gravity setting.
+    #[arg(long, value_enum)]
+    gravity: Option<OnOff>,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum NormArg {
+    Integral,
+    L2,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Format {
+    Text,
+    Json,
 }
 
 /// Parse `X,Y,Z` into three finite numbers.
@@ -150,6 +196,22 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             let args = dynamics_args(cmd)?;
             let rows = crate::commands::dynamics::run(&args)?;
             eprintln!("postgrasp dynamics: {rows} rows -> {}", args.output.display());
+        }
+        Command::Evaluate { runs, out, norm, quiet, format } => {
+            let args = crate::commands::evaluate::EvaluateArgs {
+                scene: runs.scene,
+                tasks: runs.tasks,
+                grasps: runs.grasps,
+                gravity: runs.gravity.map(|g| g == OnOff::On),
+                out,
+                norm: match norm {
+                    NormArg::Integral => crate::commands::evaluate::Norm::Integral,
+                    NormArg::L2 => crate::commands::evaluate::Norm::L2,
+                },
+                quiet,
+                json: format == Format::Json,
+            };
+            crate::commands::evaluate::run(&args)?;
         }
         Command::Sweep => {
             println!(

@@ -35,6 +35,12 @@ pub enum Error {
 
     #[error("payload: {reason}")]
     InvalidPayload { reason: String },
+
+    #[error("{path}: {message}")]
+    Toml { path: String, message: String },
+
+    #[error("{path}: field '{field}': {reason}")]
+    InvalidField { path: String, field: String, reason: String },
 }
 
 pub type Result<T> = std::result::Result<T, Error>;

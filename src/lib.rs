@@ -12,13 +12,16 @@
 pub mod cli;
 pub mod commands;
 pub mod data;
+pub mod defaults;
 pub mod dynamics;
 pub mod error;
 pub mod kinematics;
 pub mod metrics;
 pub mod model;
+pub mod planning;
 pub mod report;
 pub mod spatial;
+pub mod trial;
 
 pub use data::Data;
 pub use error::{Error, Result};

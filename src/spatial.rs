@@ -37,6 +37,32 @@ pub fn pose_from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Pose {
     Pose::from_parts(Translation3::new(xyz[0], xyz[1], xyz[2]), rotation_from_rpy(rpy))
 }
 
+/// Rotation vector `θ·axis` of `r` (the SO(3) log), accurate for small and
+/// large angles: `θ = atan2(|vee(R − Rᵀ)|/2, (tr R − 1)/2)`, with the symmetric
+/// part used near θ = π.
+#[must_use]
+pub fn log_so3(r: &Matrix3<f64>) -> Vector3<f64> {
+    let s = Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]) * 0.5;
+    let c = ((r.trace() - 1.0) * 0.5).clamp(-1.0, 1.0);
+    let sn = s.norm();
+    let theta = sn.atan2(c);
+    if theta < 1e-8 {
+        return s; // sin θ ≈ θ to O(θ³)
+    }
+    if std::f64::consts::PI - theta > 1e-6 {
+        return s * (theta / sn);
+    }
+    // Near π: R ≈ 2 a aᵀ − 𝟙, take the axis from the largest diagonal entry.
+    let b = (r + r.transpose()) * 0.5 - Matrix3::identity() * c;
+    let k = (0..3).max_by(|&i, &j| b[(i, i)].total_cmp(&b[(j, j)])).unwrap_or(0);
+    let mut axis = b.column(k).into_owned();
+    axis /= axis.norm();
+    if axis.dot(&s) < 0.0 {
+        axis = -axis;
+    }
+    axis * theta
+}
+
 /// Spatial motion vector (twist or spatial acceleration), `[linear; angular]`.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Motion {

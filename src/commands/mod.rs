@@ -1,3 +1,4 @@
 //! What each CLI subcommand does, free of argument parsing (that is `cli.rs`).
 
 pub mod dynamics;
+pub mod evaluate;

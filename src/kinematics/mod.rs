@@ -1,6 +1,7 @@
 //! Forward kinematics and Jacobians.
 
 pub mod fk;
+pub mod ik;
 pub mod jacobian;
 
 pub use fk::{forward_kinematics, frame_placement};

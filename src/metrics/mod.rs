@@ -3,6 +3,7 @@
 
 pub mod bundle;
 pub mod pointwise;
+pub mod selection;
 
 pub use bundle::{waypoint_bundle, WaypointMetrics};
 pub use pointwise::{effective_mass, tov_a2};

@@ -2,6 +2,8 @@
 //! and renamed into place only when complete, so a failed or interrupted run
 //! never leaves a half-written file under the final name.
 
+pub mod plots;
+
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};

@@ -1,0 +1,75 @@
+//! Comparing grasps on one task: the paper's normalisation, the best grasp per
+//! objective, and whether the objectives conflict.
+
+use serde::Serialize;
+
+/// Objective values of one grasp: `[H_TOV, H_TME, H_TEM]`.
+pub type Objectives = [f64; 3];
+
+/// Best grasps and the conflict verdict for one task.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Selection {
+    /// Grasp number with the largest H_TOV (None if no run succeeded).
+    pub best_tov: Option<usize>,
+    /// Grasp number with the smallest H_TME.
+    pub best_tme: Option<usize>,
+    /// Grasp number with the smallest H_TEM.
+    pub best_tem: Option<usize>,
+    /// True when the three best grasps are not all the same grasp.
+    pub conflict: bool,
+    /// Per grasp (same order as the input): the values divided by their maximum over the successful grasps.
+    pub normalised: Vec<Option<Objectives>>,
+    /// The verdict in words.
+    pub verdict: String,
+}
+
+/// Normalise by the maximum over successful grasps and pick the best per
+/// objective (max TOV, min TME, min TEM). `values[i]` is `None` for a grasp
+/// whose run failed; it takes no part. Ties (equal values) go to the lowest
+/// grasp number, so the choice is deterministic.
+#[must_use]
+pub fn select(grasp_numbers: &[usize], values: &[Option<Objectives>]) -> Selection {
+    assert_eq!(grasp_numbers.len(), values.len());
+    let mut max = [0.0f64; 3];
+    for v in values.iter().flatten() {
+        for k in 0..3 {
+            max[k] = max[k].max(v[k]);
+        }
+    }
+    let normalised: Vec<Option<Objectives>> = values
+        .iter()
+        .map(|v| v.map(|v| std::array::from_fn(|k| if max[k] > 0.0 { v[k] / max[k] } else { 0.0 })))
+        .collect();
+    let best = |k: usize, larger: bool| -> Option<usize> {
+        let mut best: Option<(usize, f64)> = None;
+        for (&g, v) in grasp_numbers.iter().zip(values) {
+            let Some(v) = v else { continue };
+            let better = match best {
+                None => true,
+                Some((bg, bv)) => {
+                    if larger {
+                        v[k] > bv || (v[k] == bv && g < bg)
+                    } else {
+                        v[k] < bv || (v[k] == bv && g < bg)
+                    }
+                }
+            };
+            if better {
+                best = Some((g, v[k]));
+            }
+        }
+        best.map(|(g, _)| g)
+    };
+    let (best_tov, best_tme, best_tem) = (best(0, true), best(1, false), best(2, false));
+    let conflict = !(best_tov == best_tme && best_tme == best_tem);
+    let verdict = match (best_tov, best_tme, best_tem) {
+        (Some(a), Some(_), Some(_)) if !conflict => {
+            format!("grasp {a} is best in all three objectives (largest TOV, least effort, least effective mass): no conflict")
+        }
+        (Some(a), Some(b), Some(c)) => {
+            format!("the objectives conflict: TOV favours grasp {a}, joint effort grasp {b}, effective mass grasp {c}")
+        }
+        _ => "no grasp could be evaluated".to_string(),
+    };
+    Selection { best_tov, best_tme, best_tem, conflict, normalised, verdict }
+}

@@ -1,0 +1,34 @@
+//! What the robot must do: the scene (robot, table, object, grasps), tasks (the
+//! object's path), time laws, and the sampled grasp-frame trajectory.
+
+pub mod grasp;
+pub mod scene;
+pub mod task;
+pub mod time_law;
+pub mod trajectory;
+
+pub use grasp::Grasp;
+pub use scene::Scene;
+pub use task::Task;
+pub use time_law::TimeLaw;
+pub use trajectory::{GraspPath, Waypoint};
+
+use crate::error::Error;
+
+/// Read a TOML file into `T`, with the file named in every error.
+pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, source: &str) -> Result<T, Error> {
+    toml::from_str(text)
+        .map_err(|e| Error::Toml { path: source.to_string(), message: e.to_string().trim_end().to_string() })
+}
+
+pub(crate) fn field_err(path: &str, field: &str, reason: impl Into<String>) -> Error {
+    Error::InvalidField { path: path.to_string(), field: field.to_string(), reason: reason.into() }
+}
+
+/// Check that numbers are finite; names the field and the value.
+pub(crate) fn check_finite(path: &str, field: &str, values: &[f64]) -> Result<(), Error> {
+    if let Some(x) = values.iter().find(|x| !x.is_finite()) {
+        return Err(field_err(path, field, format!("{x} is not a finite number")));
+    }
+    Ok(())
+}

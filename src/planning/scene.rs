@@ -1,0 +1,304 @@
+//! The scene file: robot, table, object, grasp set, solver and controller settings.
+//! SI units; unknown keys are an error. See `scenes/paper.toml` for every key.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Matrix3, Translation3, Vector3};
+use serde::Deserialize;
+
+use crate::error::Error;
+use crate::planning::grasp::Grasp;
+use crate::planning::{check_finite, field_err, parse_toml};
+use crate::spatial::{pose_from_xyz_rpy, Pose, SpatialInertia};
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    #[serde(default)]
+    description: String,
+    robot: RobotFile,
+    table: TableFile,
+    object: ObjectFile,
+    grasps: GraspsFile,
+    #[serde(default)]
+    ik: IkSettings,
+    #[serde(default)]
+    controller: ControllerSettings,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotFile {
+    urdf: String,
+    arm: String,
+    #[serde(default = "default_base")]
+    base_frame: String,
+    tool_frame: Option<String>,
+    #[serde(default = "yes")]
+    gravity: bool,
+    start: toml::Table,
+}
+
+fn default_base() -> String {
+    "base".into()
+}
+fn yes() -> bool {
+    true
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TableFile {
+    size: [f64; 3],
+    position: [f64; 3],
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectFile {
+    size: [f64; 3],
+    mass: f64,
+    position: [f64; 3],
+    #[serde(default)]
+    rpy: [f64; 3],
+    /// `[ixx, iyy, izz, ixy, ixz, iyz]` about the CoM, object axes; default: uniform box.
+    inertia: Option<[f64; 6]>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GraspsFile {
+    count: usize,
+    y_first: f64,
+    y_last: f64,
+    depth: f64,
+    rpy: [f64; 3],
+    pregrasp_height: f64,
+}
+
+/// Inverse-kinematics settings (`[ik]`).
+#[derive(Clone, Debug, Deserialize, serde::Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct IkSettings {
+    /// Null-space gain towards the start posture along the path (1/s).
+    pub null_space_gain: f64,
+    /// Iterations allowed to reach the pre-grasp and grasp poses.
+    pub max_iterations: usize,
+    /// RK4 substeps of the redundancy-resolution flow between waypoints.
+    pub substeps: usize,
+}
+
+impl Default for IkSettings {
+    fn default() -> Self {
+        IkSettings { null_space_gain: 1.0, max_iterations: 500, substeps: 2 }
+    }
+}
+
+/// Computed-torque controller gains (`[controller]`), used by the simulation.
+#[derive(Clone, Debug, Deserialize, serde::Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct ControllerSettings {
+    pub kp: f64,
+    pub kd: f64,
+}
+
+impl Default for ControllerSettings {
+    fn default() -> Self {
+        ControllerSettings { kp: 400.0, kd: 40.0 }
+    }
+}
+
+/// The table: a fixed box.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Table {
+    pub size: Vector3<f64>,
+    /// Centre of the box in the base frame (axis-aligned).
+    pub position: Vector3<f64>,
+}
+
+impl Table {
+    /// Height of the top surface in the base frame.
+    #[must_use]
+    pub fn top(&self) -> f64 {
+        self.position.z + self.size.z / 2.0
+    }
+}
+
+/// The object: a rigid box.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectSpec {
+    pub size: Vector3<f64>,
+    pub mass: f64,
+    /// Rotational inertia about the CoM, object axes.
+    pub inertia_com: Matrix3<f64>,
+    /// Object frame (origin at the CoM) in the base frame at the start.
+    pub base_from_object: Pose,
+}
+
+/// A validated scene.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// Where it came from (a path or `<embedded scenes/paper.toml>`), for messages.
+    pub source: String,
+    pub source_text: String,
+    /// Directory relative paths in the file are resolved against; `None` for the embedded default.
+    pub dir: Option<PathBuf>,
+    pub description: String,
+    pub urdf: String,
+    pub arm: String,
+    pub base_frame: String,
+    pub tool_frame: String,
+    pub gravity: bool,
+    /// Start joint angles by joint name, as written.
+    pub start: Vec<(String, f64)>,
+    pub table: Table,
+    pub object: ObjectSpec,
+    pub grasps: Vec<Grasp>,
+    pub grasp_depth: f64,
+    pub pregrasp_height: f64,
+    pub ik: IkSettings,
+    pub controller: ControllerSettings,
+}
+
+impl Scene {
+    pub fn from_file(path: &Path) -> Result<Scene, Error> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+        let dir = path.parent().map(|p| if p.as_os_str().is_empty() { PathBuf::from(".") } else { p.to_path_buf() });
+        Scene::from_toml(&text, &path.display().to_string(), dir)
+    }
+
+    /// Parse and validate scene text; `dir` resolves the URDF path (`None`: embedded).
+    pub fn from_toml(text: &str, source: &str, dir: Option<PathBuf>) -> Result<Scene, Error> {
+        let f: SceneFile = parse_toml(text, source)?;
+        let bad = |field: &str, reason: String| field_err(source, field, reason);
+        if f.robot.arm != "left" && f.robot.arm != "right" {
+            return Err(bad("robot.arm", format!("must be \"left\" or \"right\", got \"{}\"", f.robot.arm)));
+        }
+        let tool_frame = f.robot.tool_frame.clone().unwrap_or_else(|| format!("{}_gripper", f.robot.arm));
+        let mut start = Vec::new();
+        for (name, value) in &f.robot.start {
+            let x = value.as_float().or_else(|| value.as_integer().map(|i| i as f64));
+            let x =
+                x.ok_or_else(|| bad(&format!("robot.start.{name}"), format!("must be a number (rad), got {value}")))?;
+            check_finite(source, &format!("robot.start.{name}"), &[x])?;
+            start.push((name.clone(), x));
+        }
+
+        check_finite(source, "table.size", &f.table.size)?;
+        check_finite(source, "table.position", &f.table.position)?;
+        if f.table.size.iter().any(|&x| x <= 0.0) {
+            return Err(bad("table.size", format!("sizes must be positive (m), got {:?}", f.table.size)));
+        }
+        let table = Table { size: Vector3::from(f.table.size), position: Vector3::from(f.table.position) };
+
+        let o = &f.object;
+        check_finite(source, "object.size", &o.size)?;
+        check_finite(source, "object.position", &o.position)?;
+        check_finite(source, "object.rpy", &o.rpy)?;
+        check_finite(source, "object.mass", &[o.mass])?;
+        if o.size.iter().any(|&x| x <= 0.0) {
+            return Err(bad("object.size", format!("sizes must be positive (m), got {:?}", o.size)));
+        }
+        if o.mass <= 0.0 {
+            return Err(bad("object.mass", format!("must be positive (kg), got {}", o.mass)));
+        }
+        let size = Vector3::from(o.size);
+        let inertia_com = match o.inertia {
+            Some(i) => {
+                check_finite(source, "object.inertia", &i)?;
+                let m = Matrix3::new(i[0], i[3], i[4], i[3], i[1], i[5], i[4], i[5], i[2]);
+                crate::model::urdf::check_inertia(&m).map_err(|r| bad("object.inertia", r))?;
+                m
+            }
+            None => SpatialInertia::uniform_box(o.mass, size).inertia_com(),
+        };
+        let base_from_object = pose_from_xyz_rpy(o.position, o.rpy);
+        // Standing on the table: the lowest corner touches the top surface.
+        let lowest = (0..8)
+            .map(|k| {
+                let c = Vector3::new(
+                    if k & 1 == 0 { -0.5 } else { 0.5 },
+                    if k & 2 == 0 { -0.5 } else { 0.5 },
+                    if k & 4 == 0 { -0.5 } else { 0.5 },
+                );
+                (base_from_object * nalgebra::Point3::from(c.component_mul(&size))).z
+            })
+            .fold(f64::INFINITY, f64::min);
+        if (lowest - table.top()).abs() > 1e-6 {
+            return Err(bad(
+                "object.position",
+                format!("the object's bottom is at z = {lowest:.6} m but the table top is at z = {:.6} m: it must stand on the table", table.top()),
+            ));
+        }
+        let object = ObjectSpec { size, mass: o.mass, inertia_com, base_from_object };
+
+        let g = &f.grasps;
+        check_finite(source, "grasps", &[g.y_first, g.y_last, g.depth, g.pregrasp_height])?;
+        check_finite(source, "grasps.rpy", &g.rpy)?;
+        if g.count == 0 {
+            return Err(bad("grasps.count", "must be at least 1".into()));
+        }
+        for (field, y) in [("grasps.y_first", g.y_first), ("grasps.y_last", g.y_last)] {
+            if y.abs() > size.y / 2.0 {
+                return Err(bad(
+                    field,
+                    format!("grasp at y = {y} m is outside the object (|y| <= {} m)", size.y / 2.0),
+                ));
+            }
+        }
+        if !(0.0..=size.z).contains(&g.depth) {
+            return Err(bad("grasps.depth", format!("{} m is outside the object's height 0..{} m", g.depth, size.z)));
+        }
+        if g.pregrasp_height <= 0.0 {
+            return Err(bad("grasps.pregrasp_height", format!("must be positive (m), got {}", g.pregrasp_height)));
+        }
+        let grasps = (0..g.count)
+            .map(|k| {
+                let y = if g.count == 1 {
+                    g.y_first
+                } else {
+                    g.y_first + (g.y_last - g.y_first) * k as f64 / (g.count - 1) as f64
+                };
+                let object_from_grasp =
+                    Translation3::new(0.0, y, size.z / 2.0 - g.depth) * pose_from_xyz_rpy([0.0; 3], g.rpy);
+                Grasp::new(k + 1, object_from_grasp, g.pregrasp_height)
+            })
+            .collect();
+        if f.ik.max_iterations == 0 || f.ik.substeps == 0 {
+            return Err(bad("ik", "max_iterations and substeps must be at least 1".into()));
+        }
+        check_finite(source, "ik.null_space_gain", &[f.ik.null_space_gain])?;
+        check_finite(source, "controller", &[f.controller.kp, f.controller.kd])?;
+        if f.controller.kp <= 0.0 || f.controller.kd <= 0.0 {
+            return Err(bad(
+                "controller",
+                format!("kp and kd must be positive, got {} and {}", f.controller.kp, f.controller.kd),
+            ));
+        }
+        Ok(Scene {
+            source: source.to_string(),
+            source_text: text.to_string(),
+            dir,
+            description: f.description,
+            urdf: f.robot.urdf,
+            arm: f.robot.arm,
+            base_frame: f.robot.base_frame,
+            tool_frame,
+            gravity: f.robot.gravity,
+            start,
+            table,
+            object,
+            grasps,
+            grasp_depth: g.depth,
+            pregrasp_height: g.pregrasp_height,
+            ik: f.ik,
+            controller: f.controller,
+        })
+    }
+
+    /// Path of the URDF, resolved against the scene's directory (`None`: the embedded default).
+    #[must_use]
+    pub fn urdf_path(&self) -> Option<PathBuf> {
+        self.dir.as_ref().map(|d| d.join(&self.urdf))
+    }
+}

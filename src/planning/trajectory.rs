@@ -1,0 +1,72 @@
+//! The grasp frame's path during the post-grasp motion, by the paper's eq. (GT):
+//! `X_base_grasp(t) = X_base_obj(t) · X_obj_grasp`.
+
+use nalgebra::{Translation3, Vector6};
+
+use crate::planning::task::Task;
+use crate::spatial::Pose;
+
+/// The grasp-frame path of one (task, grasp) pair, evaluable at any time.
+#[derive(Clone, Debug)]
+pub struct GraspPath<'a> {
+    pub task: &'a Task,
+    /// Object pose at the start of the task, `X_base_obj(0)`.
+    pub base_from_object0: Pose,
+    pub object_from_grasp: Pose,
+}
+
+/// The path at one time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Waypoint {
+    pub t: f64,
+    /// Path parameter `s = t / T`.
+    pub s: f64,
+    /// Index of the task segment (phase) `t` falls in.
+    pub segment: usize,
+    pub base_from_object: Pose,
+    pub base_from_grasp: Pose,
+    /// Grasp-frame twist `[ṗ; ω]`, base axes (LOCAL_WORLD_ALIGNED), m/s and rad/s.
+    pub twist: Vector6<f64>,
+    /// Its time derivative `[p̈; ω̇]`.
+    pub accel: Vector6<f64>,
+    /// Unit direction of motion `ū`, from the path tangent of the segment (defined where the speed is 0).
+    pub direction: Vector6<f64>,
+}
+
+impl GraspPath<'_> {
+    /// The path at time `t` (clamped to `[0, T]`). The object only translates
+    /// (tasks hold its orientation), so the grasp frame has the object's
+    /// linear velocity and no angular velocity.
+    #[must_use]
+    pub fn at(&self, t: f64) -> Waypoint {
+        let total = self.task.duration();
+        let t = t.clamp(0.0, total);
+        let (d, v, a, segment) = self.task.displacement(t);
+        let base_from_object = Translation3::from(d) * self.base_from_object0;
+        let dir = self.task.segments[segment].translation.normalize();
+        Waypoint {
+            t,
+            s: t / total,
+            segment,
+            base_from_grasp: base_from_object * self.object_from_grasp,
+            base_from_object,
+            twist: Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0),
+            accel: Vector6::new(a.x, a.y, a.z, 0.0, 0.0, 0.0),
+            direction: Vector6::new(dir.x, dir.y, dir.z, 0.0, 0.0, 0.0),
+        }
+    }
+
+    /// Number of waypoint intervals: `ceil(T · rate)`.
+    #[must_use]
+    pub fn intervals(&self) -> usize {
+        ((self.task.duration() * self.task.sample_rate) - 1e-9).ceil().max(1.0) as usize
+    }
+
+    /// Uniform samples `t_k = k·T/N`, k = 0..=N.
+    #[must_use]
+    pub fn waypoints(&self) -> Vec<Waypoint> {
+        let n = self.intervals();
+        let total = self.task.duration();
+        (0..=n).map(|k| self.at(total * k as f64 / n as f64)).collect()
+    }
+}

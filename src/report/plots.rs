@@ -1,0 +1,223 @@
+//! Figures (plotters), each rendered twice from one drawing function: SVG (text
+//! as text) and PNG (text rasterised with the embedded DejaVu Sans).
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::colors::colormaps::ViridisRGB;
+
+const FONT: &str = "sans-serif";
+static FONT_ONCE: std::sync::Once = std::sync::Once::new();
+
+fn register_font() {
+    FONT_ONCE.call_once(|| {
+        // The bytes are a valid font shipped with the crate; failure would be a build defect.
+        let _ = plotters::style::register_font(FONT, FontStyle::Normal, include_bytes!("../../assets/DejaVuSans.ttf"));
+    });
+}
+
+/// A figure as SVG text and PNG bytes.
+pub struct Figure {
+    pub svg: String,
+    pub png: Vec<u8>,
+}
+
+type DrawResult = Result<(), String>;
+
+/// A figure that can draw itself on any plotters backend.
+trait Drawable {
+    fn size(&self) -> (u32, u32);
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> DrawResult;
+}
+
+fn render(fig: &impl Drawable) -> Result<Figure, String> {
+    register_font();
+    let size = fig.size();
+    let mut svg = String::new();
+    fig.draw(SVGBackend::with_string(&mut svg, size).into_drawing_area())?;
+    let mut buf = vec![0u8; (size.0 * size.1 * 3) as usize];
+    fig.draw(BitMapBackend::with_buffer(&mut buf, size).into_drawing_area())?;
+    let mut png = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut png, size.0, size.1);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut w = enc.write_header().map_err(|e| e.to_string())?;
+        w.write_image_data(&buf).map_err(|e| e.to_string())?;
+    }
+    Ok(Figure { svg, png })
+}
+
+fn e<E: std::fmt::Debug>(x: E) -> String {
+    format!("{x:?}")
+}
+
+/// The paper's Fig. 4: effective mass (colour, kg) over waypoint (x) and grasp (y).
+pub fn effective_mass_heatmap(title: &str, grasps: &[usize], rows: &[Vec<f64>]) -> Result<Figure, String> {
+    render(&Heatmap { title, grasps, rows, bar_label: "effective mass (kg)" })
+}
+
+/// Effective mass relative to the mean over grasps at each waypoint: shows how
+/// the grasp changes m_e where the motion direction dominates the absolute value.
+pub fn relative_effective_mass_heatmap(title: &str, grasps: &[usize], rows: &[Vec<f64>]) -> Result<Figure, String> {
+    let n = rows.iter().map(Vec::len).max().unwrap_or(0);
+    let mean: Vec<f64> = (0..n)
+        .map(|k| {
+            let vals: Vec<f64> = rows.iter().filter_map(|r| r.get(k)).copied().filter(|x| x.is_finite()).collect();
+            vals.iter().sum::<f64>() / vals.len().max(1) as f64
+        })
+        .collect();
+    let rel: Vec<Vec<f64>> = rows.iter().map(|r| r.iter().zip(&mean).map(|(x, m)| x / m).collect()).collect();
+    render(&Heatmap { title, grasps, rows: &rel, bar_label: "m_e / mean over grasps" })
+}
+
+struct Heatmap<'a> {
+    title: &'a str,
+    grasps: &'a [usize],
+    rows: &'a [Vec<f64>],
+    bar_label: &'a str,
+}
+
+impl Drawable for Heatmap<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1000, 560)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> DrawResult {
+        let (grasps, rows) = (self.grasps, self.rows);
+        let finite = rows.iter().flatten().copied().filter(|x| x.is_finite());
+        let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+        let (lo, hi) = if lo < hi { (lo, hi) } else { (lo - 0.5, lo + 0.5) };
+        let n_wp = rows.iter().map(Vec::len).max().unwrap_or(1).max(2);
+        root.fill(&WHITE).map_err(e)?;
+        let root = root.titled(self.title, (FONT, 22)).map_err(e)?;
+        let (main, bar) = root.split_horizontally(self.size().0 - 150);
+        let mut chart = ChartBuilder::on(&main)
+            .margin(12)
+            .x_label_area_size(48)
+            .y_label_area_size(60)
+            .build_cartesian_2d(-0.5f64..(n_wp as f64 - 0.5), 0.5f64..(grasps.len() as f64 + 0.5))
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("waypoint along the post-grasp trajectory")
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .y_desc("grasp")
+            .y_labels(grasps.len())
+            .y_label_formatter(&|y| {
+                let i = y.round() as usize;
+                if (y - y.round()).abs() < 1e-6 && i >= 1 && i <= grasps.len() {
+                    grasps[i - 1].to_string()
+                } else {
+                    String::new()
+                }
+            })
+            .label_style((FONT, 15))
+            .axis_desc_style((FONT, 17))
+            .draw()
+            .map_err(e)?;
+        for (gi, row) in rows.iter().enumerate() {
+            let y = gi as f64 + 1.0;
+            chart
+                .draw_series(row.iter().enumerate().map(|(k, &m)| {
+                    let c =
+                        if m.is_finite() { ViridisRGB.get_color_normalized(m, lo, hi) } else { RGBColor(255, 0, 255) };
+                    Rectangle::new([(k as f64 - 0.5, y - 0.5), (k as f64 + 0.5, y + 0.5)], c.filled())
+                }))
+                .map_err(e)?;
+        }
+        let mut cb = ChartBuilder::on(&bar)
+            .margin_top(12)
+            .margin_bottom(60)
+            .margin_right(20)
+            .y_label_area_size(80)
+            .build_cartesian_2d(0f64..1f64, lo..hi)
+            .map_err(e)?;
+        cb.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_desc(self.bar_label)
+            .y_label_formatter(&|v| format!("{v:.3}"))
+            .label_style((FONT, 14))
+            .axis_desc_style((FONT, 16))
+            .draw()
+            .map_err(e)?;
+        let steps = 100;
+        cb.draw_series((0..steps).map(|i| {
+            let a = lo + (hi - lo) * i as f64 / steps as f64;
+            let b = lo + (hi - lo) * (i + 1) as f64 / steps as f64;
+            Rectangle::new([(0.0, a), (1.0, b)], ViridisRGB.get_color_normalized(a, lo, hi).filled())
+        }))
+        .map_err(e)?;
+        root.present().map_err(e)?;
+        Ok(())
+    }
+}
+
+/// The paper's Fig. 5: normalised TOV, joint effort and effective mass against grasp number.
+pub fn normalised_metrics(title: &str, grasps: &[usize], normalised: &[Option<[f64; 3]>]) -> Result<Figure, String> {
+    render(&MetricsPlot { title, grasps, normalised })
+}
+
+struct MetricsPlot<'a> {
+    title: &'a str,
+    grasps: &'a [usize],
+    normalised: &'a [Option<[f64; 3]>],
+}
+
+impl Drawable for MetricsPlot<'_> {
+    fn size(&self) -> (u32, u32) {
+        (900, 520)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> DrawResult {
+        let gmin = self.grasps.iter().copied().min().unwrap_or(1) as f64;
+        let gmax = self.grasps.iter().copied().max().unwrap_or(1) as f64;
+        let lo = self.normalised.iter().flatten().flat_map(|v| v.iter().copied()).fold(1.0f64, f64::min);
+        let ymin = ((lo - 0.05) * 20.0).floor() / 20.0;
+        root.fill(&WHITE).map_err(e)?;
+        let root = root.titled(self.title, (FONT, 22)).map_err(e)?;
+        let mut chart = ChartBuilder::on(&root)
+            .margin(14)
+            .x_label_area_size(48)
+            .y_label_area_size(70)
+            .build_cartesian_2d((gmin - 0.3)..(gmax + 0.3), ymin.min(0.9)..1.02f64)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .x_desc("grasp number")
+            .y_desc("metric / max over grasps")
+            .x_labels(self.grasps.len().min(20))
+            .x_label_formatter(&|x| if (x - x.round()).abs() < 1e-6 { format!("{:.0}", x) } else { String::new() })
+            .y_label_formatter(&|y| format!("{y:.2}"))
+            .label_style((FONT, 15))
+            .axis_desc_style((FONT, 17))
+            .draw()
+            .map_err(e)?;
+        let series = [
+            ("H_TOV (manipulability, higher is better)", 0usize, RGBColor(0, 150, 0)),
+            ("H_TME (joint effort)", 1, RGBColor(20, 60, 220)),
+            ("H_TEM (effective mass)", 2, RGBColor(210, 30, 30)),
+        ];
+        for (label, k, colour) in series {
+            let pts: Vec<(f64, f64)> =
+                self.grasps.iter().zip(self.normalised).filter_map(|(&g, v)| v.map(|v| (g as f64, v[k]))).collect();
+            chart
+                .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
+                .map_err(e)?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(3)));
+            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled()))).map_err(e)?;
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font((FONT, 15))
+            .draw()
+            .map_err(e)?;
+        root.present().map_err(e)?;
+        Ok(())
+    }
+}
