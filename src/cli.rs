@@ -87,8 +87,39 @@ pub enum Command {
         #[arg(long, value_enum, default_value = "text")]
         format: Format,
     },
-    /// The paper's 3 tasks x 10 grasps (analytic metrics and simulation). Not yet implemented: prints what is.
-    Sweep,
+    /// Scan object positions on the table: is every task x grasp run reachable with a joint-limit margin?
+    Reach {
+        /// Scene file (default: the embedded scenes/paper.toml).
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        /// Task file; repeat for several (default: the embedded paper tasks 1-3).
+        #[arg(long = "task")]
+        tasks: Vec<PathBuf>,
+        /// Half-width of the scan around the scene's object position (m).
+        #[arg(long, default_value_t = 0.06)]
+        span: f64,
+        /// Grid spacing (m).
+        #[arg(long, default_value_t = 0.02)]
+        step: f64,
+        /// Required margin to every joint limit (rad).
+        #[arg(long, default_value_t = 0.05)]
+        margin: f64,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// The main job: the paper's 3 tasks x 10 grasps on the embedded scene (today: the analytic
+    /// evaluation, as `evaluate`; the simulation is not implemented yet).
+    Sweep {
+        #[command(flatten)]
+        runs: RunSelection,
+        /// Output directory (waypoints/, report/).
+        #[arg(long, default_value = "recordings")]
+        out: PathBuf,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+    },
 }
 
 /// Which scene, tasks and grasps to run.
@@ -213,16 +244,33 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             };
             crate::commands::evaluate::run(&args)?;
         }
-        Command::Sweep => {
-            println!(
-                "postgrasp {}: the sweep (paper pipeline and simulation) is not implemented yet.",
-                env!("CARGO_PKG_VERSION")
-            );
-            println!("Implemented: the analytic core (URDF loading and validation, FK, Jacobians, RNEA, CRBA,");
-            println!(
-                "operational-space inertia, payloads, TOV/effort/effective-mass integrands) and `postgrasp dynamics`."
-            );
-            println!("Try: postgrasp dynamics --help");
+        Command::Reach { scene, tasks, span, step, margin, quiet } => {
+            crate::commands::reach::run(&crate::commands::reach::ReachArgs {
+                scene,
+                tasks,
+                span,
+                step,
+                margin,
+                quiet,
+            })?;
+        }
+        Command::Sweep { runs, out, quiet } => {
+            let args = crate::commands::evaluate::EvaluateArgs {
+                scene: runs.scene,
+                tasks: runs.tasks,
+                grasps: runs.grasps,
+                gravity: runs.gravity.map(|g| g == OnOff::On),
+                out,
+                norm: crate::commands::evaluate::Norm::Integral,
+                quiet,
+                json: false,
+            };
+            crate::commands::evaluate::run(&args)?;
+            if !quiet {
+                println!(
+                    "simulation (rapier multibody, computed-torque control) and MCAP recordings: not implemented yet"
+                );
+            }
         }
     }
     Ok(())

@@ -15,7 +15,11 @@ fn bin() -> Command {
 fn evaluate_writes_every_output() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
-    let o = bin().args(["evaluate", "--task", "tasks/task2.toml", "--grasps", "1,6,10", "--out"]).arg(&out).output().unwrap();
+    let o = bin()
+        .args(["evaluate", "--task", "tasks/task2.toml", "--grasps", "1,6,10", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(stdout.contains("task2:") && stdout.contains("best: TOV grasp"), "{stdout}");
@@ -23,7 +27,24 @@ fn evaluate_writes_every_output() {
         let path = out.join(format!("waypoints/task2_g{g}.csv"));
         let mut rd = csv::Reader::from_path(&path).unwrap();
         let head: Vec<String> = rd.headers().unwrap().iter().map(String::from).collect();
-        for col in ["t", "s", "phase", "q_left_s0", "v_left_w2", "a_left_e1", "tau_left_w2", "x", "qw", "obj_x", "obj_qw", "ux", "wz", "tov_a2", "effort", "effective_mass"] {
+        for col in [
+            "t",
+            "s",
+            "phase",
+            "q_left_s0",
+            "v_left_w2",
+            "a_left_e1",
+            "tau_left_w2",
+            "x",
+            "qw",
+            "obj_x",
+            "obj_qw",
+            "ux",
+            "wz",
+            "tov_a2",
+            "effort",
+            "effective_mass",
+        ] {
             assert!(head.iter().any(|h| h == col), "{g}: missing column {col}");
         }
         let rows: Vec<_> = rd.records().map(|r| r.unwrap()).collect();
@@ -32,7 +53,8 @@ fn evaluate_writes_every_output() {
         assert_eq!(&rows[300][2], "place");
     }
     assert!(!out.join("waypoints/task2_g02.csv").exists());
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report/summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report/summary.json")).unwrap()).unwrap();
     assert_eq!(summary["runs"].as_array().unwrap().len(), 3);
     assert_eq!(summary["status_counts"]["ok"], 3);
     assert_eq!(summary["tasks"][0]["task"], "task2");
@@ -47,7 +69,11 @@ fn evaluate_writes_every_output() {
         let svg = std::fs::read_to_string(out.join(format!("report/{f}.svg"))).unwrap();
         assert!(svg.starts_with("<svg") && svg.contains("grasp"), "{f} is an SVG with labels");
     }
-    assert!(std::fs::read_dir(out.join("report")).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().ends_with(".tmp")));
+    assert!(std::fs::read_dir(out.join("report")).unwrap().all(|e| !e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .ends_with(".tmp")));
 }
 
 #[test]
@@ -89,10 +115,22 @@ fn evaluate_is_deterministic() {
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
     for (out, threads) in [(&a, "1"), (&b, "2")] {
-        let o = bin().env("RAYON_NUM_THREADS", threads).args(["evaluate", "--grasps", "1,5", "--quiet", "--out"]).arg(out).output().unwrap();
+        let o = bin()
+            .env("RAYON_NUM_THREADS", threads)
+            .args(["evaluate", "--grasps", "1,5", "--quiet", "--out"])
+            .arg(out)
+            .output()
+            .unwrap();
         assert!(o.status.success());
     }
-    for f in ["report/summary.json", "report/summary.csv", "report/report.md", "report/task1_metrics.svg", "report/task3_effective_mass.png", "waypoints/task2_g05.csv"] {
+    for f in [
+        "report/summary.json",
+        "report/summary.csv",
+        "report/report.md",
+        "report/task1_metrics.svg",
+        "report/task3_effective_mass.png",
+        "waypoints/task2_g05.csv",
+    ] {
         assert_eq!(std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap(), "{f} differs");
     }
 }

@@ -34,7 +34,11 @@ fn all_thirty_runs_converge_and_reproduce_the_path() {
             assert_eq!(r.status, RunStatus::Ok, "{} grasp {}: {}", task.name, g.number, r.status.describe());
             let m = r.metrics.as_ref().unwrap();
             worst_margin = worst_margin.min(m.min_limit_margin);
-            let path = GraspPath { task: &task, base_from_object0: setup.scene.object.base_from_object, object_from_grasp: g.object_from_grasp };
+            let path = GraspPath {
+                task: &task,
+                base_from_object0: setup.scene.object.base_from_object,
+                object_from_grasp: g.object_from_grasp,
+            };
             assert_eq!(r.waypoints.len(), path.intervals() + 1);
             for w in &r.waypoints {
                 let x = frame_placement(&setup.chain, &mut d, &w.q, setup.frame);
@@ -42,7 +46,11 @@ fn all_thirty_runs_converge_and_reproduce_the_path() {
                 let e = (x.to_homogeneous() - want.to_homogeneous()).amax();
                 assert!(e <= 1e-9, "{} grasp {} t={}: FK differs from the path by {e:e}", task.name, g.number, w.t);
                 for (i, b) in setup.chain.bodies.iter().enumerate() {
-                    assert!(w.q[i] >= b.limit.lower + 0.05 && w.q[i] <= b.limit.upper - 0.05, "{} within 0.05 rad", b.joint_name);
+                    assert!(
+                        w.q[i] >= b.limit.lower + 0.05 && w.q[i] <= b.limit.upper - 0.05,
+                        "{} within 0.05 rad",
+                        b.joint_name
+                    );
                 }
             }
         }
@@ -57,12 +65,20 @@ fn grasp_path_inverts_to_the_object_path() {
     let setup = paper_setup(None);
     for task in paper_tasks() {
         for g in [&setup.scene.grasps[0], &setup.scene.grasps[9]] {
-            let path = GraspPath { task: &task, base_from_object0: setup.scene.object.base_from_object, object_from_grasp: g.object_from_grasp };
+            let path = GraspPath {
+                task: &task,
+                base_from_object0: setup.scene.object.base_from_object,
+                object_from_grasp: g.object_from_grasp,
+            };
             for w in path.waypoints() {
                 let back = w.base_from_grasp * g.object_from_grasp.inverse();
                 assert!((back.to_homogeneous() - w.base_from_object.to_homogeneous()).amax() <= 1e-12);
                 // Orientation held.
-                assert!((w.base_from_object.rotation.matrix() - setup.scene.object.base_from_object.rotation.matrix()).amax() <= 1e-15);
+                assert!(
+                    (w.base_from_object.rotation.matrix() - setup.scene.object.base_from_object.rotation.matrix())
+                        .amax()
+                        <= 1e-15
+                );
             }
             let mut t = 0.0;
             let mut p = setup.scene.object.base_from_object.translation.vector;
@@ -70,7 +86,12 @@ fn grasp_path_inverts_to_the_object_path() {
                 t += seg.duration;
                 p += seg.translation;
                 let w = path.at(t - 1e-12);
-                assert!((w.base_from_object.translation.vector - p).norm() <= 1e-9, "{} end of {}", task.name, seg.name);
+                assert!(
+                    (w.base_from_object.translation.vector - p).norm() <= 1e-9,
+                    "{} end of {}",
+                    task.name,
+                    seg.name
+                );
                 assert!(w.twist.norm() <= 1e-6, "at rest at segment ends");
             }
         }
@@ -82,7 +103,9 @@ fn grasp_path_inverts_to_the_object_path() {
 #[test]
 fn velocities_and_accelerations_match_finite_differences() {
     let setup = paper_setup(None);
-    let text = std::fs::read_to_string(repo("tasks/task3.toml")).unwrap().replace("sample_rate = 50.0", "sample_rate = 1000.0");
+    let text = std::fs::read_to_string(repo("tasks/task3.toml"))
+        .unwrap()
+        .replace("sample_rate = 50.0", "sample_rate = 1000.0");
     let task = Task::from_toml(&text, "task3_fine", "task3 at 1 kHz").unwrap();
     let g = &setup.scene.grasps[3];
     let r = evaluate_run(&setup, &task, g).unwrap();
@@ -112,7 +135,11 @@ fn velocities_and_accelerations_match_finite_differences() {
     // Task-space consistency, with J̇ from finite differences of J along v.
     let chain = &setup.chain;
     let mut d = Data::new(chain);
-    let path = GraspPath { task: &task, base_from_object0: setup.scene.object.base_from_object, object_from_grasp: g.object_from_grasp };
+    let path = GraspPath {
+        task: &task,
+        base_from_object0: setup.scene.object.base_from_object,
+        object_from_grasp: g.object_from_grasp,
+    };
     for wp in w.iter().step_by(97) {
         let lwa = postgrasp::kinematics::ReferenceFrame::LocalWorldAligned;
         let j = postgrasp::kinematics::frame_jacobian(chain, &mut d, &wp.q, setup.frame, lwa).clone();
@@ -206,7 +233,8 @@ fn gravity_off_changes_only_effort() {
     let (on, off) = (paper_setup(Some(true)), paper_setup(Some(false)));
     let task = &paper_tasks()[1];
     let g = &on.scene.grasps[5];
-    let (a, b) = (evaluate_run(&on, task, g).unwrap().metrics.unwrap(), evaluate_run(&off, task, g).unwrap().metrics.unwrap());
+    let (a, b) =
+        (evaluate_run(&on, task, g).unwrap().metrics.unwrap(), evaluate_run(&off, task, g).unwrap().metrics.unwrap());
     assert!((a.h_tov - b.h_tov).abs() <= 1e-12 * a.h_tov && (a.h_tem - b.h_tem).abs() <= 1e-12 * a.h_tem);
     assert!(b.h_tme < 0.01 * a.h_tme, "without gravity only inertial torques remain: {} vs {}", b.h_tme, a.h_tme);
 }
@@ -237,7 +265,8 @@ fn bad_scene_and_task_files() {
     assert!(e.contains("segments[1].duration") && e.contains("got 0"), "{e}");
     let e = terr(&task.replace("sample_rate = 50.0", "sample_rate = 0"));
     assert!(e.contains("sample_rate"), "{e}");
-    let e = terr(&task.replace("time_law = \"minimum_jerk\"", "time_law = \"quintic\"").replacen("minimum_jerk", "x", 0));
+    let e =
+        terr(&task.replace("time_law = \"minimum_jerk\"", "time_law = \"quintic\"").replacen("minimum_jerk", "x", 0));
     assert!(e.contains("quintic") && e.contains("line"), "{e}");
     let e = terr(&task.replace("duration = 1.5\n", "duration = \"long\"\n"));
     assert!(e.contains("bad_task.toml") && e.contains("line"), "{e}");

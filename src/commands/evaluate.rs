@@ -199,8 +199,8 @@ pub fn tables(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm) -> String {
         let _ = writeln!(s, "\n{}: {} ({})", o.task.name, o.task.description, setting(inputs, norm));
         let _ = writeln!(
             s,
-            "{:>5} {:>11} {:>12} {:>10} {:>8} {:>8} {:>8} {:>8}  status",
-            "grasp", "H_TOV", "H_TME", "H_TEM", "TOV/max", "TME/max", "TEM/max", "margin"
+            "{:>5} {:>11} {:>12} {:>10} {:>8} {:>8} {:>8} {:>8} {:>8}  status",
+            "grasp", "H_TOV", "H_TME", "H_TEM", "TOV/max", "TME/max", "TEM/max", "margin", "τ/limit"
         );
         for (r, n) in o.runs.iter().zip(&o.selection.normalised) {
             match (&r.metrics, n) {
@@ -209,9 +209,10 @@ pub fn tables(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm) -> String {
                         Norm::Integral => [m.h_tov, m.h_tme, m.h_tem],
                         Norm::L2 => [m.l2_tov, m.l2_tme, m.l2_tem],
                     };
+                    let peak = m.peak_torque_fraction.iter().copied().fold(0.0, f64::max);
                     let _ = writeln!(
                         s,
-                        "{:>5} {:>11.6} {:>12.4} {:>10.5} {:>8.4} {:>8.4} {:>8.4} {:>8.3}  {}",
+                        "{:>5} {:>11.6} {:>12.4} {:>10.5} {:>8.4} {:>8.4} {:>8.4} {:>8.3} {:>8.3}  {}",
                         r.grasp,
                         v[0],
                         v[1],
@@ -220,14 +221,16 @@ pub fn tables(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm) -> String {
                         n[1],
                         n[2],
                         m.min_limit_margin,
+                        peak,
                         r.status.label()
                     );
                 }
                 _ => {
                     let _ = writeln!(
                         s,
-                        "{:>5} {:>11} {:>12} {:>10} {:>8} {:>8} {:>8} {:>8}  {}",
+                        "{:>5} {:>11} {:>12} {:>10} {:>8} {:>8} {:>8} {:>8} {:>8}  {}",
                         r.grasp,
+                        "-",
                         "-",
                         "-",
                         "-",
@@ -534,7 +537,7 @@ fn report_md(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm) -> String {
         "Object: {} kg box {:.3} x {:.3} x {:.3} m with its CoM at ({:.3}, {:.3}, {:.3}) m in the base frame; {} grasps; {}.\n",
         s.object.mass, s.object.size.x, s.object.size.y, s.object.size.z, p.x, p.y, p.z, inputs.grasps.len(), setting(inputs, norm)
     );
-    let _ = writeln!(md, "H_TOV = ∫ a² ds (higher is better), H_TME = ∫ τᵀτ ds (N²·m², lower is better), H_TEM = ∫ m_e ds (kg, lower is better), s = t/T, trapezoid rule; normalised by the maximum over the grasps as in the paper. `margin` is the smallest distance of any joint to its limit along the path (rad).\n");
+    let _ = writeln!(md, "H_TOV = ∫ a² ds (higher is better), H_TME = ∫ τᵀτ ds (N²·m², lower is better), H_TEM = ∫ m_e ds (kg, lower is better), s = t/T, trapezoid rule; normalised by the maximum over the grasps as in the paper. `margin` is the smallest distance of any joint to its limit along the path (rad); `τ/limit` the largest |τ_i| over the path as a fraction of joint i's URDF effort limit (values above 1 mean the published limit would be exceeded: with gravity on, Baxter's shoulder s1 carries the arm's weight near its 50 N·m limit, which the real robot relieves with a spring the URDF does not model).\n");
     let _ = writeln!(md, "## Best grasps\n\n| task | TOV | effort | effective mass | verdict |\n|---|---|---|---|---|");
     for o in outcomes {
         let b = |x: Option<usize>| x.map_or("-".to_string(), |g| g.to_string());

@@ -1,0 +1,130 @@
+//! `postgrasp reach`: where on the table can the object stand so that every
+//! (task, grasp) run is reachable with every joint inside its limits by a margin?
+//! Scans the object's CoM over a grid in x and y (height fixed by the table).
+
+use std::fmt::Write as _;
+
+use rayon::prelude::*;
+
+use crate::commands::evaluate::{load_inputs, progress_bar};
+use crate::trial::{evaluate_run, RunStatus};
+
+#[derive(Clone, Debug)]
+pub struct ReachArgs {
+    pub scene: Option<std::path::PathBuf>,
+    pub tasks: Vec<std::path::PathBuf>,
+    /// Half-width of the scan around the scene's object position (m).
+    pub span: f64,
+    /// Grid spacing (m).
+    pub step: f64,
+    /// Required margin to every joint limit (rad).
+    pub margin: f64,
+    pub quiet: bool,
+}
+
+/// One scanned object position.
+#[derive(Clone, Debug)]
+pub struct ReachCell {
+    pub x: f64,
+    pub y: f64,
+    /// Smallest joint-limit margin over all runs (−∞ if a run failed).
+    pub worst_margin: f64,
+    pub limiting_joint: String,
+    pub failed_runs: usize,
+}
+
+pub fn scan(args: &ReachArgs) -> anyhow::Result<(Vec<ReachCell>, String)> {
+    if !(args.step.is_finite() && args.step > 0.0 && args.span.is_finite() && args.span >= 0.0) {
+        anyhow::bail!(crate::commands::dynamics::BadInput(format!(
+            "--step must be positive and --span non-negative, got {} and {}",
+            args.step, args.span
+        )));
+    }
+    let inputs = load_inputs(args.scene.as_deref(), &args.tasks, None, None)?;
+    let centre = inputs.setup.scene.object.base_from_object.translation.vector;
+    let n = (args.span / args.step + 1e-9).floor() as i64;
+    let offsets: Vec<f64> = (-n..=n).map(|k| k as f64 * args.step).collect();
+    let cells: Vec<(f64, f64)> =
+        offsets.iter().flat_map(|&dx| offsets.iter().map(move |&dy| (centre.x + dx, centre.y + dy))).collect();
+    let pb = progress_bar(cells.len() as u64, args.quiet, "scanning");
+    let results: Vec<ReachCell> = cells
+        .par_iter()
+        .map(|&(x, y)| -> anyhow::Result<ReachCell> {
+            let mut setup = inputs.setup.clone();
+            setup.scene.object.base_from_object.translation.vector.x = x;
+            setup.scene.object.base_from_object.translation.vector.y = y;
+            let mut cell =
+                ReachCell { x, y, worst_margin: f64::INFINITY, limiting_joint: String::new(), failed_runs: 0 };
+            for task in &inputs.tasks {
+                for g in &inputs.grasps {
+                    let r = evaluate_run(&setup, task, g)?;
+                    match (&r.status, &r.metrics) {
+                        (RunStatus::Ok, Some(m)) => {
+                            if m.min_limit_margin < cell.worst_margin {
+                                cell.worst_margin = m.min_limit_margin;
+                                cell.limiting_joint = m.min_limit_margin_joint.clone();
+                            }
+                        }
+                        _ => {
+                            cell.failed_runs += 1;
+                            cell.worst_margin = f64::NEG_INFINITY;
+                            cell.limiting_joint = r.status.label().to_string();
+                        }
+                    }
+                }
+            }
+            pb.inc(1);
+            Ok(cell)
+        })
+        .collect::<anyhow::Result<_>>()?;
+    pb.finish_and_clear();
+    let runs = inputs.tasks.len() * inputs.grasps.len();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "object CoM scan around ({:.3}, {:.3}) m at z = {:.3} m, {} runs per position, required margin {} rad",
+        centre.x, centre.y, centre.z, runs, args.margin
+    );
+    let _ = writeln!(s, "{:>8} {:>8} {:>13} {:>10} {:>7}  joint", "x", "y", "worst margin", "failed", "ok?");
+    for c in &results {
+        let ok = c.failed_runs == 0 && c.worst_margin >= args.margin;
+        let _ = writeln!(
+            s,
+            "{:>8.3} {:>8.3} {:>13.4} {:>10} {:>7}  {}",
+            c.x,
+            c.y,
+            c.worst_margin,
+            c.failed_runs,
+            if ok { "yes" } else { "no" },
+            c.limiting_joint
+        );
+    }
+    let here = results.iter().find(|c| (c.x - centre.x).abs() < 1e-12 && (c.y - centre.y).abs() < 1e-12);
+    if let Some(c) = here {
+        let _ = writeln!(
+            s,
+            "scene position ({:.3}, {:.3}): worst margin {:.4} rad ({}), {} failed runs",
+            c.x, c.y, c.worst_margin, c.limiting_joint, c.failed_runs
+        );
+    }
+    if let Some(best) = results
+        .iter()
+        .filter(|c| c.failed_runs == 0)
+        .max_by(|a, b| a.worst_margin.total_cmp(&b.worst_margin).then(b.x.total_cmp(&a.x)).then(b.y.total_cmp(&a.y)))
+    {
+        let _ = writeln!(
+            s,
+            "largest worst margin: {:.4} rad ({}) at ({:.3}, {:.3})",
+            best.worst_margin, best.limiting_joint, best.x, best.y
+        );
+    }
+    let good = results.iter().filter(|c| c.failed_runs == 0 && c.worst_margin >= args.margin).count();
+    let _ = writeln!(s, "{good} of {} positions reach every run with margin >= {} rad", results.len(), args.margin);
+    Ok((results, s))
+}
+
+pub fn run(args: &ReachArgs) -> anyhow::Result<()> {
+    let (_, text) = scan(args)?;
+    print!("{text}");
+    Ok(())
+}
