@@ -20,6 +20,7 @@ pub mod metrics;
 pub mod model;
 pub mod planning;
 pub mod report;
+pub mod sim;
 pub mod spatial;
 pub mod trial;
 

@@ -1,0 +1,251 @@
+//! A rapier3d (f64) world: the arm as a multibody built from the project's
+//! validated [`Chain`] (one source of truth for plant and controller model),
+//! a fixed table and the object as a dynamic box resting on it by contact.
+//!
+//! Conventions carried over from the analytic core: gravity (0, 0, −9.81) in the
+//! base frame (rapier's default is −Y), dt = 1 ms (default 1/60 s), one solver
+//! iteration (default 4), multibody joint damping 0 (rapier's default 0.1).
+//! The arm has no colliders: Baxter's primitive shapes overlap at rest, and the
+//! fingers are not simulated closing on the object, so arm contacts would be
+//! artefacts; the table and the object collide.
+//!
+//! Joint torque τ_i enters as `+τ_i·axis_world` on body i and `−τ_i·axis_world`
+//! on its parent (rapier has no generalised-force API); user torques persist
+//! until reset, so every step resets and re-applies them.
+
+use nalgebra::Vector3;
+use rapier3d_f64::prelude::*;
+
+use crate::model::Chain;
+use crate::sim::convert::{mat_to_glam, pose_from_glam, pose_to_glam, vec_to_glam};
+use crate::spatial::{Pose, SpatialInertia};
+
+/// Settings of the simulated world.
+#[derive(Clone, Copy, Debug)]
+pub struct WorldOptions {
+    /// Time step (s); default 1e-3.
+    pub dt: f64,
+    /// Solver iterations per step; default 1 (matched the analytic model most tightly).
+    pub solver_iterations: usize,
+    /// Friction of the object on the table; default 0.8.
+    pub friction: f64,
+}
+
+impl Default for WorldOptions {
+    fn default() -> Self {
+        WorldOptions { dt: 1e-3, solver_iterations: 1, friction: 0.8 }
+    }
+}
+
+/// The box the object is, and the table it stands on.
+#[derive(Clone, Debug)]
+pub struct Props {
+    pub table_size: Vector3<f64>,
+    pub table_position: Vector3<f64>,
+    pub object_size: Vector3<f64>,
+    pub object_mass: f64,
+    pub object_inertia_com: nalgebra::Matrix3<f64>,
+    pub base_from_object: Pose,
+}
+
+pub struct SimWorld {
+    pub world: PhysicsWorld,
+    base: RigidBodyHandle,
+    arm: Vec<RigidBodyHandle>,
+    /// Joint axis of each arm body, in its body frame.
+    axes: Vec<Vector3<f64>>,
+    parents: Vec<Option<usize>>,
+    object: Option<RigidBodyHandle>,
+    grasp: Option<MultibodyJointHandle>,
+    nv: usize,
+}
+
+fn mass_properties(i: &SpatialInertia) -> MassProperties {
+    MassProperties::with_inertia_matrix(vec_to_glam(&i.com()), i.mass, mat_to_glam(&i.inertia_com()))
+}
+
+impl SimWorld {
+    /// Build the world with the arm at `q0`.
+    #[must_use]
+    pub fn new(chain: &Chain, props: Option<&Props>, q0: &[f64], opts: WorldOptions) -> SimWorld {
+        let mut world = PhysicsWorld::new();
+        world.gravity = vec_to_glam(&chain.gravity);
+        world.integration_parameters.dt = opts.dt;
+        world.integration_parameters.num_solver_iterations = opts.solver_iterations;
+        let base = world.insert_body(RigidBodyBuilder::fixed().build());
+        let mut arm = Vec::with_capacity(chain.nv());
+        for (i, b) in chain.bodies.iter().enumerate() {
+            let rb = RigidBodyBuilder::dynamic()
+                .additional_mass_properties(mass_properties(&b.inertia))
+                .can_sleep(false)
+                .build();
+            let h = world.insert_body(rb);
+            let parent = b.parent.map_or(base, |p| arm[p]);
+            // Revolute joints turn about the joint frames' local x: align x with the axis.
+            let align = Rotation::from_rotation_arc(Vector::X, vec_to_glam(&b.axis));
+            let frame1 = pose_to_glam(&b.parent_from_joint) * rapier3d_f64::math::Pose::from_rotation(align);
+            let frame2 = rapier3d_f64::math::Pose::from_rotation(align);
+            let joint = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+                .local_frame1(frame1)
+                .local_frame2(frame2)
+                .build();
+            let inserted = world.multibody_joints.insert(parent, h, joint, true);
+            debug_assert!(inserted.is_some(), "joint {i} forms a valid tree");
+            arm.push(h);
+        }
+        let mut sim = SimWorld {
+            world,
+            base,
+            arm,
+            axes: chain.bodies.iter().map(|b| b.axis).collect(),
+            parents: chain.bodies.iter().map(|b| b.parent).collect(),
+            object: None,
+            grasp: None,
+            nv: chain.nv(),
+        };
+        // Set q0 link by link (the multibody's dof indices exist only after its first step).
+        let ids: Vec<usize> =
+            sim.arm.iter().filter_map(|h| sim.world.multibody_joints.rigid_body_link(*h).map(|l| l.id)).collect();
+        if let Some((mb, _)) = sim.multibody_mut() {
+            for (id, &x) in ids.iter().zip(q0) {
+                if let Some(link) = mb.link_mut(*id) {
+                    link.joint.apply_displacement(&[x]);
+                }
+            }
+        }
+        sim.sync_bodies();
+        sim.zero_damping();
+        if let Some(p) = props {
+            let table = ColliderBuilder::cuboid(p.table_size.x / 2.0, p.table_size.y / 2.0, p.table_size.z / 2.0)
+                .translation(vec_to_glam(&p.table_position))
+                .friction(opts.friction)
+                .build();
+            sim.world.colliders.insert(table);
+            let rb = RigidBodyBuilder::dynamic()
+                .pose(pose_to_glam(&p.base_from_object))
+                .additional_mass_properties(MassProperties::with_inertia_matrix(
+                    Vector::ZERO,
+                    p.object_mass,
+                    mat_to_glam(&p.object_inertia_com),
+                ))
+                .can_sleep(false)
+                .build();
+            let h = sim.world.bodies.insert(rb);
+            let c = ColliderBuilder::cuboid(p.object_size.x / 2.0, p.object_size.y / 2.0, p.object_size.z / 2.0)
+                .density(0.0)
+                .friction(opts.friction)
+                .build();
+            sim.world.colliders.insert_with_parent(c, h, &mut sim.world.bodies);
+            sim.object = Some(h);
+        }
+        sim
+    }
+
+    fn multibody_mut(&mut self) -> Option<(&mut rapier3d_f64::dynamics::Multibody, usize)> {
+        self.world.multibody_joints.get_mut(MultibodyJointHandle(self.arm[0].0))
+    }
+
+    fn multibody(&self) -> Option<(&rapier3d_f64::dynamics::Multibody, usize)> {
+        self.world.multibody_joints.get(MultibodyJointHandle(self.arm[0].0))
+    }
+
+    /// rapier gives every multibody dof a damping of 0.1; the model has none.
+    fn zero_damping(&mut self) {
+        if let Some((mb, _)) = self.multibody_mut() {
+            mb.damping_mut().fill(0.0);
+        }
+    }
+
+    fn sync_bodies(&mut self) {
+        let bodies = &mut self.world.bodies;
+        if let Some((mb, _)) = self.world.multibody_joints.get_mut(MultibodyJointHandle(self.arm[0].0)) {
+            mb.forward_kinematics(bodies, true);
+            mb.update_rigid_bodies(bodies, true);
+        }
+    }
+
+    /// Joint positions and velocities of the arm.
+    #[must_use]
+    pub fn state(&self) -> (Vec<f64>, Vec<f64>) {
+        let mut q = vec![0.0; self.nv];
+        let mut v = vec![0.0; self.nv];
+        if let Some((mb, _)) = self.multibody() {
+            let gv = mb.generalized_velocity();
+            for (i, h) in self.arm.iter().enumerate() {
+                if let Some(id) = self.world.multibody_joints.rigid_body_link(*h) {
+                    if let Some(link) = mb.link(id.id) {
+                        q[i] = link.joint().coords()[3];
+                        v[i] = gv[link.assembly_id()];
+                    }
+                }
+            }
+        }
+        (q, v)
+    }
+
+    /// Apply joint torques for the next step (replacing the previous ones).
+    pub fn set_torques(&mut self, tau: &[f64]) {
+        for h in self.arm.iter().chain(std::iter::once(&self.base)) {
+            if let Some(rb) = self.world.bodies.get_mut(*h) {
+                rb.reset_torques(false);
+            }
+        }
+        for i in 0..self.nv {
+            let Some(rb) = self.world.bodies.get(self.arm[i]) else { continue };
+            let axis_world = rb.position().rotation * vec_to_glam(&self.axes[i]);
+            let t = axis_world * tau[i];
+            if let Some(rb) = self.world.bodies.get_mut(self.arm[i]) {
+                rb.add_torque(t, true);
+            }
+            let parent = self.parents[i].map_or(self.base, |p| self.arm[p]);
+            if let Some(rb) = self.world.bodies.get_mut(parent) {
+                rb.add_torque(-t, true);
+            }
+        }
+    }
+
+    pub fn step(&mut self) {
+        self.world.step();
+        // The damping vector is rebuilt when the multibody's topology changes (first step, attach, release).
+        self.zero_damping();
+    }
+
+    /// Pose of the object in the base frame.
+    #[must_use]
+    pub fn object_pose(&self) -> Option<Pose> {
+        self.object.and_then(|h| self.world.bodies.get(h)).map(|rb| pose_from_glam(rb.position()))
+    }
+
+    /// Pose of arm body `i` in the base frame.
+    #[must_use]
+    pub fn body_pose(&self, i: usize) -> Option<Pose> {
+        self.world.bodies.get(self.arm[i]).map(|rb| pose_from_glam(rb.position()))
+    }
+
+    /// Fix the object to arm body `body` where it is now. Returns the object pose in that body's frame.
+    pub fn attach_object(&mut self, body: usize) -> Option<Pose> {
+        let obj = self.object?;
+        let body_pose = self.body_pose(body)?;
+        let obj_pose = self.object_pose()?;
+        let body_from_object = body_pose.inverse() * obj_pose;
+        let joint = FixedJointBuilder::new()
+            .local_frame1(pose_to_glam(&body_from_object))
+            .local_frame2(rapier3d_f64::math::Pose::IDENTITY)
+            .build();
+        self.grasp = self.world.multibody_joints.insert(self.arm[body], obj, joint, true);
+        self.zero_damping();
+        self.grasp.map(|_| body_from_object)
+    }
+
+    /// Release the object (it becomes a free body again, with the velocity it has).
+    pub fn release_object(&mut self) {
+        if let Some(h) = self.grasp.take() {
+            self.world.multibody_joints.remove(h, true);
+        }
+    }
+
+    #[must_use]
+    pub fn attached(&self) -> bool {
+        self.grasp.is_some()
+    }
+}
