@@ -108,8 +108,23 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
     },
-    /// The main job: the paper's 3 tasks x 10 grasps on the embedded scene (today: the analytic
-    /// evaluation, as `evaluate`; the simulation is not implemented yet).
+    /// Simulate one task x grasp in rapier with computed-torque control and compare with the analytic core.
+    Simulate {
+        /// Scene file (default: the embedded scenes/paper.toml).
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        /// Task file.
+        #[arg(long)]
+        task: PathBuf,
+        /// Grasp number.
+        #[arg(long)]
+        grasp: usize,
+        /// Output directory (sim/).
+        #[arg(long, default_value = "recordings")]
+        out: PathBuf,
+    },
+    /// The main job: the paper's 3 tasks x 10 grasps on the embedded scene: the analytic
+    /// evaluation (as `evaluate`) plus a simulation of every run, compared.
     Sweep {
         #[command(flatten)]
         runs: RunSelection,
@@ -254,23 +269,23 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
                 quiet,
             })?;
         }
+        Command::Simulate { scene, task, grasp, out } => {
+            crate::commands::simulate::run_simulate(&crate::commands::simulate::SimulateArgs {
+                scene,
+                task,
+                grasp,
+                out,
+            })?;
+        }
         Command::Sweep { runs, out, quiet } => {
-            let args = crate::commands::evaluate::EvaluateArgs {
+            crate::commands::simulate::run_sweep(&crate::commands::simulate::SweepArgs {
                 scene: runs.scene,
                 tasks: runs.tasks,
                 grasps: runs.grasps,
                 gravity: runs.gravity.map(|g| g == OnOff::On),
                 out,
-                norm: crate::commands::evaluate::Norm::Integral,
                 quiet,
-                json: false,
-            };
-            crate::commands::evaluate::run(&args)?;
-            if !quiet {
-                println!(
-                    "simulation (rapier multibody, computed-torque control) and MCAP recordings: not implemented yet"
-                );
-            }
+            })?;
         }
     }
     Ok(())

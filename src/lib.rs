@@ -11,6 +11,7 @@
 
 pub mod cli;
 pub mod commands;
+pub mod control;
 pub mod data;
 pub mod defaults;
 pub mod dynamics;
@@ -21,6 +22,7 @@ pub mod model;
 pub mod planning;
 pub mod report;
 pub mod sim;
+pub mod simulation;
 pub mod spatial;
 pub mod trial;
 

@@ -11,7 +11,7 @@ use crate::error::Error;
 use crate::kinematics::ik::{follow_path, solve_pose, FlowOptions, PathTarget};
 use crate::metrics::waypoint_bundle;
 use crate::model::{Chain, ChainOptions, Payload, RobotTree, STANDARD_GRAVITY};
-use crate::planning::{Grasp, GraspPath, Scene, Task};
+use crate::planning::{Grasp, GraspPath, LinePath, Scene, Task, TimeLaw};
 use crate::spatial::Pose;
 
 /// The loaded robot and scene every run of a sweep shares.
@@ -64,6 +64,28 @@ impl Setup {
             ));
         }
         Ok(Setup { scene, tree, chain, frame, q_start, gravity })
+    }
+
+    /// The straight descent of the tool from the pre-grasp to the grasp.
+    #[must_use]
+    pub fn descent(&self, grasp: &Grasp) -> LinePath {
+        let x = self.scene.object.base_from_object;
+        LinePath {
+            from: x * grasp.object_from_pregrasp,
+            to: x * grasp.object_from_grasp,
+            duration: self.scene.timing.descend,
+            time_law: TimeLaw::MinimumJerk,
+        }
+    }
+
+    /// Options of the redundancy-resolution flow from the scene.
+    #[must_use]
+    pub fn flow_options(&self) -> FlowOptions {
+        FlowOptions {
+            null_space_gain: self.scene.ik.null_space_gain,
+            substeps: self.scene.ik.substeps,
+            ..FlowOptions::default()
+        }
     }
 
     /// The arm carrying the object as grasped by `grasp`.
@@ -180,10 +202,22 @@ pub struct RunResult {
     pub metrics: Option<RunMetrics>,
 }
 
+impl PathTarget for LinePath {
+    fn target(&self, t: f64) -> (Pose, Vector6<f64>, Vector6<f64>) {
+        self.at(t)
+    }
+    fn null_space_weight(&self, t: f64) -> (f64, f64) {
+        self.speed_profile(t)
+    }
+}
+
 impl PathTarget for GraspPath<'_> {
     fn target(&self, t: f64) -> (Pose, Vector6<f64>, Vector6<f64>) {
         let w = self.at(t);
         (w.base_from_grasp, w.twist, w.accel)
+    }
+    fn null_space_weight(&self, t: f64) -> (f64, f64) {
+        self.speed_profile(t)
     }
 }
 

@@ -3,3 +3,4 @@
 pub mod dynamics;
 pub mod evaluate;
 pub mod reach;
+pub mod simulate;

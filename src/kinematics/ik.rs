@@ -6,8 +6,9 @@
 //!   path, `q̇ = J⁺(ẋ_d + K e) + N k₀ (q_rest − q)` (J⁺ = Jᵀ(JJᵀ)⁻¹, N = 𝟙 − J⁺J),
 //!   integrated with RK4 between waypoints and Newton-corrected at each one.
 //!   The returned `v = J⁺ẋ_d + N z` and `a = J⁺(ẍ_d − J̇v) + Ṅ(z − v) + N ż`
-//!   (z = k₀(q_rest − q)) are the exact first and second time derivatives of
-//!   that flow, so they agree with finite differences of q.
+//!   (z = k₀ w(t) (q_rest − q), w the path's speed profile, see
+//!   [`PathTarget::null_space_weight`]) are the exact first and second time
+//!   derivatives of that flow, so they agree with finite differences of q.
 //!
 //! Errors and twists are LOCAL_WORLD_ALIGNED: `e = [p_d − p; log(R_d Rᵀ)]`.
 
@@ -124,6 +125,13 @@ pub fn solve_pose(
 /// A desired grasp-frame motion: pose, twist `[ṗ; ω]` and its derivative at time t.
 pub trait PathTarget {
     fn target(&self, t: f64) -> (Pose, Vector6<f64>, Vector6<f64>);
+
+    /// Weight `w(t)` of the null-space pull and its derivative. Paths return
+    /// `ṡ/ṡ_max` of their time law, so the pull (and with it v and a) vanishes
+    /// where the path is at rest and joint motion joins holds continuously.
+    fn null_space_weight(&self, _t: f64) -> (f64, f64) {
+        (1.0, 0.0)
+    }
 }
 
 /// Joint trajectory along a path.
@@ -179,12 +187,14 @@ impl<T: PathTarget> Flow<'_, T> {
         let e = pose_error(&placement_after_fk(self.chain, data, self.frame), &pose);
         jacobian_after_fk(self.chain, data, self.frame, ReferenceFrame::LocalWorldAligned);
         let (pinv, null) = pinv_and_null(data)?;
-        let z = self.z(q);
+        let z = self.z(q, t);
         Some(pinv * (twist + e * self.opts.error_gain) + null * z)
     }
 
-    fn z(&self, q: &[f64]) -> DVector<f64> {
-        DVector::from_iterator(q.len(), q.iter().zip(self.q_rest).map(|(x, r)| self.opts.null_space_gain * (r - x)))
+    /// `z = k₀ w(t) (q_rest − q)`.
+    fn z(&self, q: &[f64], t: f64) -> DVector<f64> {
+        let k = self.opts.null_space_gain * self.path.null_space_weight(t).0;
+        DVector::from_iterator(q.len(), q.iter().zip(self.q_rest).map(|(x, r)| k * (r - x)))
     }
 
     /// Jacobian (LWA) and null-space projector at q.
@@ -203,7 +213,7 @@ impl<T: PathTarget> Flow<'_, T> {
     fn velocity_acceleration(&self, data: &mut Data, q: &[f64], t: f64) -> Option<(DVector<f64>, DVector<f64>)> {
         let (_, twist, accel) = self.path.target(t);
         let (_, pinv, null) = self.jn(data, q)?;
-        let z = self.z(q);
+        let z = self.z(q, t);
         let v = &pinv * twist + &null * &z;
         // J̇ and Ṅ by central differences along v (the directional derivative d/dt at this q).
         let eps = 1e-6 / v.amax().max(1e-6);
@@ -213,7 +223,10 @@ impl<T: PathTarget> Flow<'_, T> {
         let (jm, _, nm) = self.jn(data, &qm)?;
         let jdot = (jp - jm) / (2.0 * eps);
         let ndot = (np - nm) / (2.0 * eps);
-        let zdot = -&v * self.opts.null_space_gain;
+        // ż = k₀ (ẇ (q_rest − q) − w v)
+        let (w, wdot) = self.path.null_space_weight(t);
+        let rest_minus_q = DVector::from_iterator(q.len(), q.iter().zip(self.q_rest).map(|(x, r)| r - x));
+        let zdot = (rest_minus_q * wdot - &v * w) * self.opts.null_space_gain;
         let a = &pinv * (accel - jdot * &v) + ndot * (&z - &v) + &null * zdot;
         Some((v, a))
     }

@@ -11,7 +11,7 @@ pub use grasp::Grasp;
 pub use scene::Scene;
 pub use task::Task;
 pub use time_law::TimeLaw;
-pub use trajectory::{GraspPath, Waypoint};
+pub use trajectory::{sample_times, GraspPath, LinePath, Waypoint};
 
 use crate::error::Error;
 

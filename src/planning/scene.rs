@@ -24,6 +24,28 @@ struct SceneFile {
     ik: IkSettings,
     #[serde(default)]
     controller: ControllerSettings,
+    #[serde(default)]
+    timing: Timing,
+}
+
+/// Durations of the phases around the task (`[timing]`, s), all minimum jerk.
+#[derive(Clone, Debug, Deserialize, serde::Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Timing {
+    /// Joint-space move from the start posture to the pre-grasp.
+    pub approach: f64,
+    /// Straight descent from the pre-grasp to the grasp.
+    pub descend: f64,
+    /// Pause with the gripper closed before the task, and after release.
+    pub hold: f64,
+    /// Straight retreat up by the pre-grasp height after release.
+    pub retreat: f64,
+}
+
+impl Default for Timing {
+    fn default() -> Self {
+        Timing { approach: 3.0, descend: 1.5, hold: 0.3, retreat: 1.5 }
+    }
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -158,6 +180,7 @@ pub struct Scene {
     pub pregrasp_height: f64,
     pub ik: IkSettings,
     pub controller: ControllerSettings,
+    pub timing: Timing,
 }
 
 impl Scene {
@@ -275,6 +298,11 @@ impl Scene {
                 format!("kp and kd must be positive, got {} and {}", f.controller.kp, f.controller.kd),
             ));
         }
+        let t = &f.timing;
+        check_finite(source, "timing", &[t.approach, t.descend, t.hold, t.retreat])?;
+        if t.approach <= 0.0 || t.descend <= 0.0 || t.retreat <= 0.0 || t.hold < 0.0 {
+            return Err(bad("timing", format!("durations must be positive (hold may be 0), got {t:?}")));
+        }
         Ok(Scene {
             source: source.to_string(),
             source_text: text.to_string(),
@@ -293,6 +321,7 @@ impl Scene {
             pregrasp_height: g.pregrasp_height,
             ik: f.ik,
             controller: f.controller,
+            timing: f.timing,
         })
     }
 

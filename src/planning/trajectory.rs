@@ -56,6 +56,15 @@ impl GraspPath<'_> {
         }
     }
 
+    /// `ṡ/ṡ_max` of the segment `t` falls in, and its time derivative.
+    #[must_use]
+    pub fn speed_profile(&self, t: f64) -> (f64, f64) {
+        let (_, _, _, i) = self.task.displacement(t.clamp(0.0, self.task.duration()));
+        let start: f64 = self.task.segments[..i].iter().map(|s| s.duration).sum();
+        let seg = &self.task.segments[i];
+        speed_profile(seg.time_law, t - start, seg.duration)
+    }
+
     /// Number of waypoint intervals: `ceil(T · rate)`.
     #[must_use]
     pub fn intervals(&self) -> usize {
@@ -69,4 +78,58 @@ impl GraspPath<'_> {
         let total = self.task.duration();
         (0..=n).map(|k| self.at(total * k as f64 / n as f64)).collect()
     }
+}
+
+/// A straight-line motion of the tool frame between two poses of equal
+/// orientation (the descent to the grasp, the retreat after release), with a
+/// time law over `duration`.
+#[derive(Clone, Debug)]
+pub struct LinePath {
+    pub from: Pose,
+    pub to: Pose,
+    pub duration: f64,
+    pub time_law: crate::planning::TimeLaw,
+}
+
+impl LinePath {
+    /// Pose, twist `[ṗ; 0]` and its derivative at time t (clamped).
+    #[must_use]
+    pub fn at(&self, t: f64) -> (Pose, Vector6<f64>, Vector6<f64>) {
+        let (s, ds, dds) = self.time_law.eval(t.clamp(0.0, self.duration), self.duration);
+        let d = self.to.translation.vector - self.from.translation.vector;
+        let pose = Translation3::from(d * s) * self.from;
+        (
+            pose,
+            Vector6::new(d.x * ds, d.y * ds, d.z * ds, 0.0, 0.0, 0.0),
+            Vector6::new(d.x * dds, d.y * dds, d.z * dds, 0.0, 0.0, 0.0),
+        )
+    }
+
+    /// `ṡ/ṡ_max` and its time derivative.
+    #[must_use]
+    pub fn speed_profile(&self, t: f64) -> (f64, f64) {
+        speed_profile(self.time_law, t, self.duration)
+    }
+
+    /// `k = 0..=N` samples at about `rate` per second.
+    #[must_use]
+    pub fn times(&self, rate: f64) -> Vec<f64> {
+        sample_times(self.duration, rate)
+    }
+}
+
+/// Uniform times over `[0, duration]`, `ceil(duration · rate)` intervals.
+#[must_use]
+pub fn sample_times(duration: f64, rate: f64) -> Vec<f64> {
+    let n = ((duration * rate) - 1e-9).ceil().max(1.0) as usize;
+    (0..=n).map(|k| duration * k as f64 / n as f64).collect()
+}
+
+/// `(ṡ/ṡ_max, s̈/ṡ_max)` of a time law at time t of a segment: 0 at both ends,
+/// 1 at mid-segment.
+#[must_use]
+pub fn speed_profile(law: crate::planning::TimeLaw, t: f64, duration: f64) -> (f64, f64) {
+    let (_, ds, dds) = law.eval(t, duration);
+    let (_, peak, _) = law.eval(duration / 2.0, duration);
+    (ds / peak, dds / peak)
 }

@@ -222,3 +222,84 @@ impl Drawable for MetricsPlot<'_> {
         Ok(())
     }
 }
+
+/// Applied torque (simulation) against the analytic feed-forward, one panel per joint.
+pub fn torque_comparison(
+    title: &str,
+    joints: &[&str],
+    t: &[f64],
+    applied: &[Vec<f64>],
+    analytic: &[Vec<f64>],
+) -> Result<Figure, String> {
+    render(&TorquePlot { title, joints, t, applied, analytic })
+}
+
+struct TorquePlot<'a> {
+    title: &'a str,
+    joints: &'a [&'a str],
+    t: &'a [f64],
+    /// Per joint, per sample.
+    applied: &'a [Vec<f64>],
+    analytic: &'a [Vec<f64>],
+}
+
+impl Drawable for TorquePlot<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1200, 1000)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> DrawResult {
+        root.fill(&WHITE).map_err(e)?;
+        let root = root.titled(self.title, (FONT, 22)).map_err(e)?;
+        let panels = root.split_evenly((4, 2));
+        let t_end = self.t.last().copied().unwrap_or(1.0).max(1e-9);
+        for (i, panel) in panels.iter().enumerate() {
+            if i >= self.joints.len() {
+                // Legend panel.
+                let style = (FONT, 17).into_text_style(panel);
+                panel.draw(&PathElement::new(vec![(40, 60), (90, 60)], BLUE.stroke_width(3))).map_err(e)?;
+                panel.draw(&Text::new("applied (simulation)", (100, 50), style.clone())).map_err(e)?;
+                panel.draw(&PathElement::new(vec![(40, 100), (90, 100)], RED.stroke_width(2))).map_err(e)?;
+                panel.draw(&Text::new("analytic RNEA(q_ref, v_ref, a_ref)", (100, 90), style.clone())).map_err(e)?;
+                panel.draw(&Text::new("time in s, torque in N·m", (40, 140), style)).map_err(e)?;
+                continue;
+            }
+            let (lo, hi) = self.applied[i]
+                .iter()
+                .chain(&self.analytic[i])
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+            let pad = ((hi - lo) * 0.08).max(1e-3);
+            let decimals = (2.0 - (hi - lo + 2.0 * pad).log10().floor()).clamp(0.0, 6.0) as usize;
+            let mut chart = ChartBuilder::on(panel)
+                .caption(self.joints[i], (FONT, 16))
+                .margin(8)
+                .x_label_area_size(28)
+                .y_label_area_size(55)
+                .build_cartesian_2d(0.0..t_end, (lo - pad)..(hi + pad))
+                .map_err(e)?;
+            chart
+                .configure_mesh()
+                .x_labels(6)
+                .y_labels(5)
+                .x_label_formatter(&|x| format!("{x:.0}"))
+                .y_label_formatter(&|y| format!("{y:.decimals$}"))
+                .label_style((FONT, 12))
+                .draw()
+                .map_err(e)?;
+            chart
+                .draw_series(LineSeries::new(
+                    self.t.iter().copied().zip(self.applied[i].iter().copied()),
+                    BLUE.stroke_width(3),
+                ))
+                .map_err(e)?;
+            chart
+                .draw_series(LineSeries::new(
+                    self.t.iter().copied().zip(self.analytic[i].iter().copied()),
+                    RED.stroke_width(1),
+                ))
+                .map_err(e)?;
+        }
+        root.present().map_err(e)?;
+        Ok(())
+    }
+}

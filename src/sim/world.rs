@@ -7,7 +7,7 @@
 //! iteration (default 4), multibody joint damping 0 (rapier's default 0.1).
 //! The arm has no colliders: Baxter's primitive shapes overlap at rest, and the
 //! fingers are not simulated closing on the object, so arm contacts would be
-//! artefacts; the table and the object collide.
+//! artefacts; the table and the object collide, except while the object is held.
 //!
 //! Joint torque τ_i enters as `+τ_i·axis_world` on body i and `−τ_i·axis_world`
 //! on its parent (rapier has no generalised-force API); user torques persist
@@ -56,6 +56,7 @@ pub struct SimWorld {
     axes: Vec<Vector3<f64>>,
     parents: Vec<Option<usize>>,
     object: Option<RigidBodyHandle>,
+    object_collider: Option<ColliderHandle>,
     grasp: Option<MultibodyJointHandle>,
     nv: usize,
 }
@@ -100,6 +101,7 @@ impl SimWorld {
             axes: chain.bodies.iter().map(|b| b.axis).collect(),
             parents: chain.bodies.iter().map(|b| b.parent).collect(),
             object: None,
+            object_collider: None,
             grasp: None,
             nv: chain.nv(),
         };
@@ -135,7 +137,7 @@ impl SimWorld {
                 .density(0.0)
                 .friction(opts.friction)
                 .build();
-            sim.world.colliders.insert_with_parent(c, h, &mut sim.world.bodies);
+            sim.object_collider = Some(sim.world.colliders.insert_with_parent(c, h, &mut sim.world.bodies));
             sim.object = Some(h);
         }
         sim
@@ -190,10 +192,10 @@ impl SimWorld {
                 rb.reset_torques(false);
             }
         }
-        for i in 0..self.nv {
+        for (i, &tau_i) in tau.iter().enumerate().take(self.nv) {
             let Some(rb) = self.world.bodies.get(self.arm[i]) else { continue };
             let axis_world = rb.position().rotation * vec_to_glam(&self.axes[i]);
-            let t = axis_world * tau[i];
+            let t = axis_world * tau_i;
             if let Some(rb) = self.world.bodies.get_mut(self.arm[i]) {
                 rb.add_torque(t, true);
             }
@@ -222,7 +224,18 @@ impl SimWorld {
         self.world.bodies.get(self.arm[i]).map(|rb| pose_from_glam(rb.position()))
     }
 
-    /// Fix the object to arm body `body` where it is now. Returns the object pose in that body's frame.
+    fn set_object_contacts(&mut self, on: bool) {
+        if let Some(c) = self.object_collider.and_then(|h| self.world.colliders.get_mut(h)) {
+            let groups = if on { InteractionGroups::all() } else { InteractionGroups::none() };
+            c.set_collision_groups(groups);
+            c.set_solver_groups(groups);
+        }
+    }
+
+    /// Fix the object to arm body `body` where it is now and switch its contacts
+    /// off while held (the held object's contact with the table is in no model: the
+    /// plan sets it down where it was picked up, up to the contact solver's
+    /// penetration). Returns the object pose in that body's frame.
     pub fn attach_object(&mut self, body: usize) -> Option<Pose> {
         let obj = self.object?;
         let body_pose = self.body_pose(body)?;
@@ -234,6 +247,7 @@ impl SimWorld {
             .build();
         self.grasp = self.world.multibody_joints.insert(self.arm[body], obj, joint, true);
         self.zero_damping();
+        self.set_object_contacts(false);
         self.grasp.map(|_| body_from_object)
     }
 
@@ -242,6 +256,7 @@ impl SimWorld {
         if let Some(h) = self.grasp.take() {
             self.world.multibody_joints.remove(h, true);
         }
+        self.set_object_contacts(true);
     }
 
     #[must_use]

@@ -1,0 +1,95 @@
+//! The simulated pick and place (issue 4): tracking, torque agreement with the
+//! analytic core, placement, no saturation, a negative control, determinism.
+
+mod common;
+
+use common::repo;
+use postgrasp::planning::{Scene, Task};
+use postgrasp::simulation::{simulate_run, SimOptions, SimStatus};
+use postgrasp::trial::Setup;
+
+fn setup() -> Setup {
+    Setup::new(Scene::from_file(&repo("scenes/paper.toml")).unwrap(), None).unwrap()
+}
+
+fn task(i: usize) -> Task {
+    Task::from_file(&repo(&format!("tasks/task{i}.toml"))).unwrap()
+}
+
+/// For each task, two grasps: tracking ≤ 1e-4 rad, per-joint relative RMS of
+/// |τ_applied − τ_analytic| ≤ 1e-3, object placed within 1 mm, no saturation,
+/// and the simulator's own states replayed through RNEA within 1e-3 N·m.
+#[test]
+fn simulated_runs_match_the_analytic_core() {
+    let s = setup();
+    for (t, grasps) in [(1, [4, 7]), (2, [3, 8]), (3, [2, 6])] {
+        let task = task(t);
+        for g in grasps {
+            let r = simulate_run(&s, &task, &s.scene.grasps[g - 1], &SimOptions::default()).unwrap().summary;
+            let ctx = format!("task{t} grasp {g}");
+            assert_eq!(r.status, SimStatus::Ok, "{ctx}");
+            assert_eq!(r.saturation_steps, 0, "{ctx}");
+            assert!(r.max_tracking_error <= 1e-4, "{ctx}: tracking {:e}", r.max_tracking_error);
+            for (j, rel) in r.rel_rms_tau_diff.iter().enumerate() {
+                assert!(*rel <= 1e-3, "{ctx}: joint {j} relative RMS torque difference {rel:e}");
+            }
+            assert!(r.final_object_error <= 1e-3, "{ctx}: placed {:e} m from target", r.final_object_error);
+            assert!(r.max_object_error <= 1e-3, "{ctx}: object left its path by {:e} m", r.max_object_error);
+            assert!(r.replay_max <= 1e-3, "{ctx}: replay residual {:e}", r.replay_max);
+            // The object was grasped where the plan put the tool (to the contact solver's settling).
+            let want = s.scene.grasps[g - 1].object_from_grasp.inverse().translation.vector;
+            let got = nalgebra::Vector3::from(r.grasp_offset);
+            assert!((got - want).norm() <= 5e-4, "{ctx}: grasp offset {got:?} vs {want:?}");
+        }
+    }
+}
+
+/// Negative control: a controller that ignores the object tracks clearly worse,
+/// so the regression test above can see a model mismatch.
+#[test]
+fn ignoring_the_payload_is_visible() {
+    let s = setup();
+    let task = task(3);
+    let g = &s.scene.grasps[3];
+    let good = simulate_run(&s, &task, g, &SimOptions::default()).unwrap().summary;
+    let bad =
+        simulate_run(&s, &task, g, &SimOptions { ignore_payload: true, ..SimOptions::default() }).unwrap().summary;
+    assert!(
+        bad.max_tracking_error > 20.0 * good.max_tracking_error,
+        "{:e} vs {:e}",
+        bad.max_tracking_error,
+        good.max_tracking_error
+    );
+    assert!(bad.max_tracking_error > 1e-3);
+    let worst_rel = bad.rel_rms_tau_diff.iter().copied().fold(0.0, f64::max);
+    assert!(worst_rel > 1e-2, "the torque comparison sees the missing payload: {worst_rel:e}");
+}
+
+/// Torque saturation and divergence are statuses, not crashes: grasp 10 of task 2 asks
+/// more of the shoulder (s1) than its 50 N·m URDF limit while lifting.
+#[test]
+fn saturation_and_divergence_are_statuses() {
+    let s = setup();
+    let r = simulate_run(&s, &task(2), &s.scene.grasps[9], &SimOptions::default()).unwrap();
+    match &r.summary.status {
+        SimStatus::Diverged { joint, error, .. } => assert!(joint.starts_with("left_") && *error > 0.2),
+        other => panic!("expected diverged, got {other:?}"),
+    }
+    assert!(r.summary.saturation_steps > 0);
+    assert_eq!(r.summary.steps, r.log.len());
+    assert!(r.log.len() < 12000, "the run stopped where it diverged");
+}
+
+/// Two runs give identical logs.
+#[test]
+fn simulation_is_deterministic() {
+    let s = setup();
+    let task = task(1);
+    let g = &s.scene.grasps[4];
+    let a = simulate_run(&s, &task, g, &SimOptions::default()).unwrap();
+    let b = simulate_run(&s, &task, g, &SimOptions::default()).unwrap();
+    assert_eq!(a.log.len(), b.log.len());
+    for (x, y) in a.log.iter().zip(&b.log) {
+        assert!(x.q == y.q && x.v == y.v && x.tau == y.tau && x.base_from_object == y.base_from_object, "t = {}", x.t);
+    }
+}
