@@ -139,19 +139,14 @@ fn sim_summary_csv(w: &mut dyn Write, summaries: &[SimSummary], joints: &[&str])
 }
 
 /// Simulate every (task, grasp) in parallel, writing each log as it finishes;
-/// returns the summaries in input order and the log of one showcase run.
-fn simulate_all(
-    inputs: &Inputs,
-    out: &Path,
-    showcase: (usize, usize),
-    progress: &indicatif::ProgressBar,
-) -> anyhow::Result<(Vec<SimSummary>, Option<SimResult>)> {
+/// returns the summaries in input order.
+fn simulate_all(inputs: &Inputs, out: &Path, progress: &indicatif::ProgressBar) -> anyhow::Result<Vec<SimSummary>> {
     let joints = inputs.setup.chain.joint_names();
     let pairs: Vec<(usize, usize)> =
         (0..inputs.tasks.len()).flat_map(|t| (0..inputs.grasps.len()).map(move |g| (t, g))).collect();
-    let results: Vec<(SimSummary, Option<SimResult>)> = pairs
+    pairs
         .par_iter()
-        .map(|&(t, g)| -> anyhow::Result<(SimSummary, Option<SimResult>)> {
+        .map(|&(t, g)| -> anyhow::Result<SimSummary> {
             let task = &inputs.tasks[t];
             let grasp = &inputs.grasps[g];
             let r = simulate_run(&inputs.setup, task, grasp, &SimOptions::default())?;
@@ -160,19 +155,21 @@ fn simulate_all(
                 write_atomic(&path, |w| sim_csv(w, &joints, &r))?;
             }
             progress.inc(1);
-            let summary = r.summary.clone();
-            Ok((summary, if (t, g) == showcase { Some(r) } else { None }))
+            Ok(r.summary)
         })
-        .collect::<anyhow::Result<_>>()?;
-    let mut showcase_run = None;
-    let mut summaries = Vec::with_capacity(results.len());
-    for (s, r) in results {
-        summaries.push(s);
-        if r.is_some() {
-            showcase_run = r;
-        }
-    }
-    Ok((summaries, showcase_run))
+        .collect()
+}
+
+/// The run the torque figure shows: the first task's middle grasp if it ended ok,
+/// else the first run that did (re-simulated for its log: runs are deterministic).
+fn showcase(inputs: &Inputs, summaries: &[SimSummary]) -> anyhow::Result<Option<SimResult>> {
+    let ng = inputs.grasps.len();
+    let ok = |i: usize| summaries.get(i).is_some_and(|s| s.status == crate::simulation::SimStatus::Ok);
+    let Some(i) = (if ok(ng / 2) { Some(ng / 2) } else { (0..summaries.len()).find(|&i| ok(i)) }) else {
+        return Ok(None);
+    };
+    let (t, g) = (i / ng, i % ng);
+    Ok(Some(simulate_run(&inputs.setup, &inputs.tasks[t], &inputs.grasps[g], &SimOptions::default())?))
 }
 
 fn write_sim_report(
@@ -217,7 +214,7 @@ pub fn run_simulate(args: &SimulateArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(args.out.join("sim"))
         .map_err(|e| BadInput(format!("cannot create {}: {e}", args.out.join("sim").display())))?;
     let pb = progress_bar(1, true, "");
-    let (summaries, _) = simulate_all(&inputs, &args.out, (usize::MAX, 0), &pb)?;
+    let summaries = simulate_all(&inputs, &args.out, &pb)?;
     print!("{}", comparison_table(&summaries));
     println!(
         "wrote {}",
@@ -234,9 +231,9 @@ pub fn run_sweep(args: &SweepArgs) -> anyhow::Result<()> {
     let n = (inputs.tasks.len() * inputs.grasps.len()) as u64;
     let pb = progress_bar(2 * n, args.quiet, "sweep");
     let outcomes = evaluate_all(&inputs, Norm::Integral, &pb)?;
-    // The torque figure shows the first task at the middle grasp of the selection.
-    let (summaries, showcase) = simulate_all(&inputs, &args.out, (0, inputs.grasps.len() / 2), &pb)?;
+    let summaries = simulate_all(&inputs, &args.out, &pb)?;
     pb.finish_and_clear();
+    let showcase = showcase(&inputs, &summaries)?;
     write_outputs(&inputs, &outcomes, Norm::Integral, &args.out)?;
     let md = write_sim_report(&inputs, &summaries, showcase.as_ref(), &args.out)?;
     let report = args.out.join("report").join("report.md");

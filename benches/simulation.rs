@@ -1,0 +1,83 @@
+//! Simulation cost. Reference (issue 4, same machine class): MuJoCo 4.0's C loop
+//! about 3.0 µs per step for the same arm and box with computed torque in the loop
+//! (MuJoCo from Python 14 µs, PyBullet 37 µs).
+//!
+//!     cargo bench --bench simulation
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use postgrasp::control::ComputedTorque;
+use postgrasp::model::Payload;
+use postgrasp::planning::{Scene, Task};
+use postgrasp::sim::{Props, SimWorld, WorldOptions};
+use postgrasp::simulation::{simulate_run, SimOptions};
+use postgrasp::trial::{evaluate_run, Setup};
+use postgrasp::Data;
+use rayon::prelude::*;
+
+fn setup() -> Setup {
+    let scene = Scene::from_toml(postgrasp::defaults::PAPER_SCENE, "paper", None).unwrap();
+    Setup::new(scene, None).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let s = setup();
+    let o = &s.scene.object;
+    let props = Props {
+        table_size: s.scene.table.size,
+        table_position: s.scene.table.position,
+        object_size: o.size,
+        object_mass: o.mass,
+        object_inertia_com: o.inertia_com,
+        base_from_object: o.base_from_object,
+    };
+    // The arm holding the object in the air, under computed torque towards a fixed posture.
+    let q0 = s.q_start.clone();
+    let mut sim = SimWorld::new(&s.chain, Some(&props), &q0, WorldOptions::default());
+    let wrist = s.chain.nv() - 1;
+    let offset = sim.attach_object(wrist).unwrap();
+    let body_from_frame = s.chain.frames[s.frame].body_from_frame;
+    let payload = Payload {
+        frame: s.scene.tool_frame.clone(),
+        frame_from_com: body_from_frame.inverse() * offset,
+        mass: o.mass,
+        inertia_com: o.inertia_com,
+    };
+    let model = s.chain.with_payload(&payload).unwrap();
+    let mut data = Data::new(&model);
+    let ctrl = ComputedTorque { kp: 400.0, kd: 40.0 };
+    let zeros = vec![0.0; 7];
+    let mut g = c.benchmark_group("simulation");
+    g.bench_function("step_with_computed_torque_arm_and_object", |b| {
+        b.iter(|| {
+            let (q, v) = sim.state();
+            let cmd = ctrl.command(&model, &mut data, (&q, &v), (&q0, &zeros, &zeros));
+            sim.set_torques(&cmd.tau);
+            sim.step();
+            black_box(cmd.tau[0])
+        })
+    });
+    let tasks: Vec<Task> =
+        postgrasp::defaults::PAPER_TASKS.iter().map(|(n, t)| Task::from_toml(t, n, n).unwrap()).collect();
+    let pairs: Vec<(usize, usize)> = (0..3).flat_map(|t| (0..10).map(move |g| (t, g))).collect();
+    g.sample_size(10);
+    g.bench_function("paper_sweep_3x10_analytic_and_simulated", |b| {
+        b.iter(|| {
+            let n: usize = pairs
+                .par_iter()
+                .map(|&(t, gi)| {
+                    let grasp = &s.scene.grasps[gi];
+                    let a = evaluate_run(&s, &tasks[t], grasp).unwrap();
+                    let r = simulate_run(&s, &tasks[t], grasp, &SimOptions::default()).unwrap();
+                    a.waypoints.len() + r.log.len()
+                })
+                .sum();
+            black_box(n)
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
