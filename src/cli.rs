@@ -119,21 +119,27 @@ pub enum Command {
         /// Grasp number.
         #[arg(long)]
         grasp: usize,
-        /// Output directory (sim/).
+        /// Output directory (sim/, <task>_gNN.mcap).
         #[arg(long, default_value = "recordings")]
         out: PathBuf,
+        /// Do not write the MCAP recording.
+        #[arg(long)]
+        no_record: bool,
     },
     /// The main job: the paper's 3 tasks x 10 grasps on the embedded scene: the analytic
     /// evaluation (as `evaluate`) plus a simulation of every run, compared.
     Sweep {
         #[command(flatten)]
         runs: RunSelection,
-        /// Output directory (waypoints/, report/).
+        /// Output directory (waypoints/, sim/, report/, <task>_gNN.mcap).
         #[arg(long, default_value = "recordings")]
         out: PathBuf,
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
+        /// Do not write MCAP recordings.
+        #[arg(long)]
+        no_record: bool,
     },
 }
 
@@ -269,15 +275,16 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
                 quiet,
             })?;
         }
-        Command::Simulate { scene, task, grasp, out } => {
+        Command::Simulate { scene, task, grasp, out, no_record } => {
             crate::commands::simulate::run_simulate(&crate::commands::simulate::SimulateArgs {
                 scene,
                 task,
                 grasp,
                 out,
+                record: !no_record,
             })?;
         }
-        Command::Sweep { runs, out, quiet } => {
+        Command::Sweep { runs, out, quiet, no_record } => {
             crate::commands::simulate::run_sweep(&crate::commands::simulate::SweepArgs {
                 scene: runs.scene,
                 tasks: runs.tasks,
@@ -285,6 +292,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
                 gravity: runs.gravity.map(|g| g == OnOff::On),
                 out,
                 quiet,
+                record: !no_record,
             })?;
         }
     }

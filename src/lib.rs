@@ -20,6 +20,7 @@ pub mod kinematics;
 pub mod metrics;
 pub mod model;
 pub mod planning;
+pub mod record;
 pub mod report;
 pub mod sim;
 pub mod simulation;

@@ -21,6 +21,7 @@ pub struct SimulateArgs {
     pub task: PathBuf,
     pub grasp: usize,
     pub out: PathBuf,
+    pub record: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -31,6 +32,7 @@ pub struct SweepArgs {
     pub gravity: Option<bool>,
     pub out: PathBuf,
     pub quiet: bool,
+    pub record: bool,
 }
 
 fn sim_csv(w: &mut dyn Write, joints: &[&str], r: &SimResult) -> std::io::Result<()> {
@@ -140,7 +142,12 @@ fn sim_summary_csv(w: &mut dyn Write, summaries: &[SimSummary], joints: &[&str])
 
 /// Simulate every (task, grasp) in parallel, writing each log as it finishes;
 /// returns the summaries in input order.
-fn simulate_all(inputs: &Inputs, out: &Path, progress: &indicatif::ProgressBar) -> anyhow::Result<Vec<SimSummary>> {
+fn simulate_all(
+    inputs: &Inputs,
+    out: &Path,
+    record: bool,
+    progress: &indicatif::ProgressBar,
+) -> anyhow::Result<Vec<SimSummary>> {
     let joints = inputs.setup.chain.joint_names();
     let pairs: Vec<(usize, usize)> =
         (0..inputs.tasks.len()).flat_map(|t| (0..inputs.grasps.len()).map(move |g| (t, g))).collect();
@@ -153,6 +160,27 @@ fn simulate_all(inputs: &Inputs, out: &Path, progress: &indicatif::ProgressBar) 
             if !r.log.is_empty() {
                 let path = out.join("sim").join(format!("{}_g{:02}.csv", task.name, grasp.number));
                 write_atomic(&path, |w| sim_csv(w, &joints, &r))?;
+                if record {
+                    let analytic = crate::trial::evaluate_run(&inputs.setup, task, grasp)?;
+                    let timing = &inputs.setup.scene.timing;
+                    let rec = crate::record::RecordingInputs {
+                        tree: &inputs.setup.tree,
+                        chain: &inputs.setup.chain,
+                        task,
+                        scene_text: &inputs.setup.scene.source_text,
+                        scene_source: &inputs.setup.scene.source,
+                        table_size: inputs.setup.scene.table.size,
+                        table_position: inputs.setup.scene.table.position,
+                        object_size: inputs.setup.scene.object.size,
+                        analytic: Some(&analytic),
+                        task_start: timing.approach + timing.descend + timing.hold,
+                    };
+                    crate::record::write_recording(
+                        &out.join(format!("{}_g{:02}.mcap", task.name, grasp.number)),
+                        &rec,
+                        &r,
+                    )?;
+                }
             }
             progress.inc(1);
             Ok(r.summary)
@@ -214,7 +242,7 @@ pub fn run_simulate(args: &SimulateArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(args.out.join("sim"))
         .map_err(|e| BadInput(format!("cannot create {}: {e}", args.out.join("sim").display())))?;
     let pb = progress_bar(1, true, "");
-    let summaries = simulate_all(&inputs, &args.out, &pb)?;
+    let summaries = simulate_all(&inputs, &args.out, args.record, &pb)?;
     print!("{}", comparison_table(&summaries));
     println!(
         "wrote {}",
@@ -231,7 +259,7 @@ pub fn run_sweep(args: &SweepArgs) -> anyhow::Result<()> {
     let n = (inputs.tasks.len() * inputs.grasps.len()) as u64;
     let pb = progress_bar(2 * n, args.quiet, "sweep");
     let outcomes = evaluate_all(&inputs, Norm::Integral, &pb)?;
-    let summaries = simulate_all(&inputs, &args.out, &pb)?;
+    let summaries = simulate_all(&inputs, &args.out, args.record, &pb)?;
     pb.finish_and_clear();
     let showcase = showcase(&inputs, &summaries)?;
     write_outputs(&inputs, &outcomes, Norm::Integral, &args.out)?;

@@ -100,7 +100,9 @@ pub struct Chain {
     pub source: String,
 }
 
-fn locked_motion(kind: JointKind, axis: &Unit<Vector3<f64>>, value: f64) -> Pose {
+/// The motion of a joint of `kind` about/along `axis` by `value` (rad or m).
+#[must_use]
+pub fn joint_motion(kind: JointKind, axis: &Unit<Vector3<f64>>, value: f64) -> Pose {
     match kind {
         JointKind::Revolute | JointKind::Continuous => {
             Pose::from_parts(Translation3::identity(), nalgebra::Rotation3::from_axis_angle(axis, value))
@@ -205,7 +207,7 @@ impl Chain {
                 } else {
                     owner[c] = owner[l];
                     placement[c] =
-                        placement[l] * joint.origin * locked_motion(joint.kind, &joint.axis, locked_value(j)?);
+                        placement[l] * joint.origin * joint_motion(joint.kind, &joint.axis, locked_value(j)?);
                 }
                 stack.push(c);
             }

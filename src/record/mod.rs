@@ -1,0 +1,325 @@
+//! MCAP recordings of simulated runs for Foxglove (and Lichtblick), written
+//! with the foxglove SDK (protobuf Foxglove schemas, mcap underneath). The only
+//! module that knows about foxglove/mcap.
+//!
+//! Topics (log time = simulation time in ns from a fixed epoch, [`EPOCH_NS`]):
+//! - `/robot_description` (`std_msgs/msg/String`, ros2msg + cdr): the URDF, once;
+//! - `/tf` (`foxglove.FrameTransforms`, 100 Hz): every URDF joint's
+//!   `parent_link -> child_link` at the logged q, plus `world -> base`,
+//!   `world -> object`, `world -> table`;
+//! - `/scene` (`foxglove.SceneUpdate`, 2 Hz): table and object cubes locked to
+//!   their frames, planned and actual tool paths as line strips (decimated);
+//! - `/joint_states` (`foxglove.JointStates`, 200 Hz): position, velocity, effort = applied τ;
+//! - `/joint_torques` (200 Hz): `applied`, `analytic`, `difference`, one array entry per joint;
+//! - `/tracking_error` (200 Hz): per-joint `q − q_ref` and its largest magnitude;
+//! - `/metrics`: per analytic waypoint of the task, `tov_a2`, `effort`, `effective_mass`;
+//! - `/events` (`foxglove.Log`): phase changes, grasp and release.
+//!
+//! An MCAP metadata record `postgrasp` (task, grasp, status, scene, version) and
+//! the URDF, scene and task files as attachments are written first.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::Path;
+
+use foxglove::messages::{
+    Color, CubePrimitive, FrameTransform, FrameTransforms, JointState, JointStates, LinePrimitive, Log, Point3,
+    Pose as FgPose, Quaternion, SceneEntity, SceneUpdate, Timestamp, Vector3 as FgVector3,
+};
+use foxglove::{Context, McapWriteOptions, PartialMetadata, Schema};
+
+use crate::model::chain::joint_motion;
+use crate::model::{quaternion_w_positive, Chain, RobotTree};
+use crate::planning::Task;
+use crate::simulation::SimResult;
+use crate::spatial::Pose;
+use crate::trial::RunResult;
+
+/// Log times start here (2017-07-14T02:40:00Z): a fixed epoch keeps files byte-identical.
+pub const EPOCH_NS: u64 = 1_500_000_000_000_000_000;
+
+/// Errors writing a recording; names the file.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write recording {path}: {message}")]
+pub struct RecordError {
+    pub path: String,
+    pub message: String,
+}
+
+#[derive(foxglove::Encode)]
+struct JointTorques {
+    /// Torque applied in the simulation (N·m), per joint in the arm's order.
+    applied: Vec<f64>,
+    /// Analytic feed-forward RNEA(q_ref, v_ref, a_ref) (N·m).
+    analytic: Vec<f64>,
+    /// applied − analytic (N·m).
+    difference: Vec<f64>,
+}
+
+#[derive(foxglove::Encode)]
+struct TrackingError {
+    /// q − q_ref per joint (rad).
+    error: Vec<f64>,
+    /// max |q − q_ref| (rad).
+    max_abs: f64,
+}
+
+#[derive(foxglove::Encode)]
+struct WaypointMetrics {
+    /// Path parameter s = t/T of the task.
+    s: f64,
+    tov_a2: f64,
+    effort: f64,
+    effective_mass: f64,
+}
+
+/// Everything a recording needs besides the simulation log.
+pub struct RecordingInputs<'a> {
+    pub tree: &'a RobotTree,
+    pub chain: &'a Chain,
+    pub task: &'a Task,
+    pub scene_text: &'a str,
+    pub scene_source: &'a str,
+    pub table_size: nalgebra::Vector3<f64>,
+    pub table_position: nalgebra::Vector3<f64>,
+    pub object_size: nalgebra::Vector3<f64>,
+    /// The analytic run of the same task and grasp (for `/metrics` and the planned path).
+    pub analytic: Option<&'a RunResult>,
+    /// Simulation time at which the task starts (s).
+    pub task_start: f64,
+}
+
+fn ts(t: f64) -> Timestamp {
+    let ns = EPOCH_NS + (t * 1e9).round() as u64;
+    Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32)
+}
+
+fn ns(t: f64) -> u64 {
+    EPOCH_NS + (t * 1e9).round() as u64
+}
+
+fn fg_vec(v: &nalgebra::Vector3<f64>) -> FgVector3 {
+    FgVector3 { x: v.x, y: v.y, z: v.z }
+}
+
+fn fg_quat(p: &Pose) -> Quaternion {
+    let q = quaternion_w_positive(p);
+    Quaternion { x: q.i, y: q.j, z: q.k, w: q.w }
+}
+
+fn fg_pose(p: &Pose) -> FgPose {
+    FgPose { position: Some(fg_vec(&p.translation.vector)), orientation: Some(fg_quat(p)) }
+}
+
+fn transform(t: f64, parent: &str, child: &str, x: &Pose) -> FrameTransform {
+    FrameTransform {
+        timestamp: Some(ts(t)),
+        parent_frame_id: parent.into(),
+        child_frame_id: child.into(),
+        translation: Some(fg_vec(&x.translation.vector)),
+        rotation: Some(fg_quat(x)),
+    }
+}
+
+/// CDR (little endian) of `std_msgs/msg/String`: encapsulation header, u32 length with NUL, bytes, NUL.
+fn cdr_string(s: &str) -> Vec<u8> {
+    let mut out = vec![0x00, 0x01, 0x00, 0x00];
+    out.extend(((s.len() + 1) as u32).to_le_bytes());
+    out.extend(s.as_bytes());
+    out.push(0);
+    out
+}
+
+fn line(points: &[nalgebra::Vector3<f64>], colour: Color) -> LinePrimitive {
+    LinePrimitive {
+        r#type: foxglove::messages::line_primitive::Type::LineStrip as i32,
+        pose: Some(fg_pose(&Pose::identity())),
+        thickness: 0.004,
+        scale_invariant: false,
+        points: points.iter().map(|p| Point3 { x: p.x, y: p.y, z: p.z }).collect(),
+        color: Some(colour),
+        colors: vec![],
+        indices: vec![],
+    }
+}
+
+fn cube(size: &nalgebra::Vector3<f64>, colour: Color) -> CubePrimitive {
+    CubePrimitive { pose: Some(fg_pose(&Pose::identity())), size: Some(fg_vec(size)), color: Some(colour) }
+}
+
+/// Write `run` as an MCAP file at `path` (via `<path>.tmp`, renamed when complete).
+pub fn write_recording(path: &Path, inputs: &RecordingInputs, run: &SimResult) -> Result<(), RecordError> {
+    let tmp = path.with_file_name(format!(
+        "{}.tmp",
+        path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+    ));
+    let err = |m: String| RecordError { path: path.display().to_string(), message: m };
+    let result = write_to(&tmp, inputs, run)
+        .map_err(|e| err(e.to_string()))
+        .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| err(e.to_string())));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+fn write_to(tmp: &Path, inputs: &RecordingInputs, run: &SimResult) -> Result<(), Box<dyn std::error::Error>> {
+    let ctx = Context::new();
+    let file = BufWriter::new(File::create(tmp)?);
+    let options = McapWriteOptions::new().compression(Some(foxglove::McapCompression::Zstd)).chunk_size(Some(1 << 20));
+    let writer = ctx.mcap_writer_with_options(options).create(file)?;
+    // Metadata and attachments before any schema or channel.
+    let s = &run.summary;
+    let mut meta = BTreeMap::new();
+    meta.insert("postgrasp_version".to_string(), env!("CARGO_PKG_VERSION").to_string());
+    meta.insert("task".to_string(), s.task.clone());
+    meta.insert("grasp".to_string(), s.grasp.to_string());
+    meta.insert("status".to_string(), s.status.label().to_string());
+    meta.insert("scene".to_string(), inputs.scene_source.to_string());
+    meta.insert("dt".to_string(), format!("{:e}", s.dt));
+    meta.insert("max_tracking_error".to_string(), format!("{:e}", s.max_tracking_error));
+    meta.insert("final_object_error".to_string(), format!("{:e}", s.final_object_error));
+    writer.write_metadata("postgrasp", meta)?;
+    for (name, media, data) in [
+        ("baxter.urdf", "application/xml", inputs.tree.urdf_text.as_bytes()),
+        ("scene.toml", "application/toml", inputs.scene_text.as_bytes()),
+        (&*format!("{}.toml", inputs.task.name), "application/toml", inputs.task.source_text.as_bytes()),
+    ] {
+        writer.attach(&foxglove::McapAttachment {
+            log_time: EPOCH_NS,
+            create_time: EPOCH_NS,
+            name: name.to_string(),
+            media_type: media.to_string(),
+            data: std::borrow::Cow::Borrowed(data),
+        })?;
+    }
+
+    let description = ctx
+        .channel_builder("/robot_description")
+        .message_encoding("cdr")
+        .schema(Schema::new("std_msgs/msg/String", "ros2msg", b"string data".to_vec()))
+        .build_raw()?;
+    let tf = ctx.channel_builder("/tf").build::<FrameTransforms>();
+    let scene = ctx.channel_builder("/scene").build::<SceneUpdate>();
+    let joint_states = ctx.channel_builder("/joint_states").build::<JointStates>();
+    let torques = ctx.channel_builder("/joint_torques").build::<JointTorques>();
+    let tracking = ctx.channel_builder("/tracking_error").build::<TrackingError>();
+    let metrics = ctx.channel_builder("/metrics").build::<WaypointMetrics>();
+    let events = ctx.channel_builder("/events").build::<Log>();
+
+    description.log_with_meta(&cdr_string(&inputs.tree.urdf_text), PartialMetadata { log_time: Some(ns(0.0)) });
+
+    let tree = inputs.tree;
+    let chain = inputs.chain;
+    let names = chain.joint_names();
+    let planned: Vec<nalgebra::Vector3<f64>> = inputs
+        .analytic
+        .map(|a| a.waypoints.iter().map(|w| w.base_from_grasp.translation.vector).collect())
+        .unwrap_or_default();
+    let mut actual: Vec<nalgebra::Vector3<f64>> = Vec::new();
+    let mut data = crate::data::Data::new(chain);
+    let tool = chain.frame_id(&chain.tip_frame).ok();
+    let table_pose =
+        Pose::from_parts(nalgebra::Translation3::from(inputs.table_position), nalgebra::Rotation3::identity());
+    let mut last_phase = usize::MAX;
+    let analytic_waypoints = inputs.analytic.map_or(&[][..], |a| &a.waypoints[..]);
+    let mut next_metric = 0usize;
+    for (k, step) in run.log.iter().enumerate() {
+        let t = step.t;
+        // The analytic waypoints of the task, interleaved in time order.
+        while let Some(w) = analytic_waypoints.get(next_metric) {
+            let tw = inputs.task_start + w.t;
+            if tw > t + 1e-12 {
+                break;
+            }
+            metrics.log_with_time(
+                &WaypointMetrics { s: w.s, tov_a2: w.tov_a2, effort: w.effort, effective_mass: w.effective_mass },
+                ns(tw),
+            );
+            next_metric += 1;
+        }
+        if step.phase != last_phase {
+            let msg =
+                format!("phase {} begins{}", run.phases[step.phase], if step.attached { " (object held)" } else { "" });
+            events.log_with_time(
+                &Log {
+                    timestamp: Some(ts(t)),
+                    level: 2,
+                    message: msg,
+                    name: "postgrasp".into(),
+                    file: String::new(),
+                    line: 0,
+                },
+                ns(t),
+            );
+            last_phase = step.phase;
+        }
+        if k % 5 == 0 {
+            joint_states.log_with_time(
+                &JointStates {
+                    timestamp: Some(ts(t)),
+                    joints: names
+                        .iter()
+                        .enumerate()
+                        .map(|(i, n)| JointState {
+                            name: n.to_string(),
+                            position: Some(step.q[i]),
+                            velocity: Some(step.v[i]),
+                            acceleration: None,
+                            effort: Some(step.tau[i]),
+                        })
+                        .collect(),
+                },
+                ns(t),
+            );
+            let difference: Vec<f64> = step.tau.iter().zip(&step.tau_ff).map(|(a, b)| a - b).collect();
+            torques.log_with_time(
+                &JointTorques { applied: step.tau.clone(), analytic: step.tau_ff.clone(), difference },
+                ns(t),
+            );
+            let error: Vec<f64> = step.q.iter().zip(&step.q_ref).map(|(a, b)| a - b).collect();
+            let max_abs = error.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            tracking.log_with_time(&TrackingError { error, max_abs }, ns(t));
+        }
+        if k % 10 == 0 {
+            let mut transforms = vec![
+                transform(t, "world", &chain.base_link, &Pose::identity()),
+                transform(t, "world", "object", &step.base_from_object),
+                transform(t, "world", "table", &table_pose),
+            ];
+            for j in &tree.joints {
+                let value = names.iter().position(|n| *n == j.name).map_or(0.0, |i| step.q[i]);
+                let x = j.origin * joint_motion(j.kind, &j.axis, value);
+                transforms.push(transform(t, &tree.links[j.parent].name, &tree.links[j.child].name, &x));
+            }
+            tf.log_with_time(&FrameTransforms { transforms }, ns(t));
+        }
+        if k % 20 == 0 {
+            if let Some(f) = tool {
+                actual.push(crate::kinematics::frame_placement(chain, &mut data, &step.q, f).translation.vector);
+            }
+        }
+        if k % 500 == 0 || k + 1 == run.log.len() {
+            let entity = |id: &str, frame: &str| SceneEntity {
+                timestamp: Some(ts(t)),
+                frame_id: frame.into(),
+                id: id.into(),
+                frame_locked: true,
+                ..SceneEntity::default()
+            };
+            let mut table = entity("table", "table");
+            table.cubes.push(cube(&inputs.table_size, Color { r: 0.55, g: 0.4, b: 0.25, a: 1.0 }));
+            let mut object = entity("object", "object");
+            object.cubes.push(cube(&inputs.object_size, Color { r: 0.2, g: 0.4, b: 0.9, a: 0.9 }));
+            let mut paths = entity("paths", "world");
+            paths.lines.push(line(&planned, Color { r: 0.1, g: 0.8, b: 0.1, a: 1.0 }));
+            paths.lines.push(line(&actual, Color { r: 0.9, g: 0.2, b: 0.2, a: 1.0 }));
+            scene.log_with_time(&SceneUpdate { deletions: vec![], entities: vec![table, object, paths] }, ns(t));
+        }
+    }
+    let file = writer.close()?;
+    let file = file.into_inner().map_err(|e| e.into_error())?;
+    file.sync_all()?;
+    Ok(())
+}

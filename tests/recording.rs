@@ -1,0 +1,214 @@
+//! MCAP recordings read back with the `mcap` crate: topics and schemas, message
+//! counts against the simulation log, decoded values, time order, the /tf tree,
+//! the URDF on /robot_description, metadata and attachments; corruption detected;
+//! two recordings of the same run byte-identical.
+
+mod common;
+
+use std::collections::{BTreeMap, HashMap};
+
+use common::repo;
+use foxglove::Decode;
+use postgrasp::planning::{Scene, Task};
+use postgrasp::record::{write_recording, RecordingInputs, EPOCH_NS};
+use postgrasp::simulation::{simulate_run, SimOptions, SimResult};
+use postgrasp::trial::{evaluate_run, RunResult, Setup};
+
+/// An independent decoder for postgrasp's /joint_torques schema (three packed repeated doubles).
+#[derive(Clone, PartialEq, prost::Message)]
+struct JointTorquesMirror {
+    #[prost(double, repeated, tag = "1")]
+    applied: Vec<f64>,
+    #[prost(double, repeated, tag = "2")]
+    analytic: Vec<f64>,
+    #[prost(double, repeated, tag = "3")]
+    difference: Vec<f64>,
+}
+
+fn record(dir: &std::path::Path, name: &str) -> (Setup, Task, SimResult, RunResult, std::path::PathBuf) {
+    let setup = Setup::new(Scene::from_file(&repo("scenes/paper.toml")).unwrap(), None).unwrap();
+    let task = Task::from_file(&repo("tasks/task3.toml")).unwrap();
+    let g = &setup.scene.grasps[3];
+    let run = simulate_run(&setup, &task, g, &SimOptions::default()).unwrap();
+    let analytic = evaluate_run(&setup, &task, g).unwrap();
+    let path = dir.join(name);
+    let t = &setup.scene.timing;
+    let inputs = RecordingInputs {
+        tree: &setup.tree,
+        chain: &setup.chain,
+        task: &task,
+        scene_text: &setup.scene.source_text,
+        scene_source: &setup.scene.source,
+        table_size: setup.scene.table.size,
+        table_position: setup.scene.table.position,
+        object_size: setup.scene.object.size,
+        analytic: Some(&analytic),
+        task_start: t.approach + t.descend + t.hold,
+    };
+    write_recording(&path, &inputs, &run).unwrap();
+    (setup, task, run, analytic, path)
+}
+
+#[test]
+fn recording_round_trip() {
+    let dir = tempfile::tempdir().unwrap();
+    let (setup, _task, run, analytic, path) = record(dir.path(), "task3_g04.mcap");
+    assert!(!dir.path().join("task3_g04.mcap.tmp").exists());
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().expect("summary section");
+    let topics: BTreeMap<String, (String, String, String)> = summary
+        .channels
+        .values()
+        .map(|c| {
+            let s = c.schema.as_ref().unwrap();
+            (c.topic.clone(), (s.name.clone(), s.encoding.clone(), c.message_encoding.clone()))
+        })
+        .collect();
+    let want = [
+        ("/robot_description", "std_msgs/msg/String", "ros2msg", "cdr"),
+        ("/tf", "foxglove.FrameTransforms", "protobuf", "protobuf"),
+        ("/scene", "foxglove.SceneUpdate", "protobuf", "protobuf"),
+        ("/joint_states", "foxglove.JointStates", "protobuf", "protobuf"),
+        ("/events", "foxglove.Log", "protobuf", "protobuf"),
+    ];
+    for (topic, schema, enc, msg) in want {
+        assert_eq!(topics.get(topic), Some(&(schema.to_string(), enc.to_string(), msg.to_string())), "{topic}");
+    }
+    for topic in ["/joint_torques", "/tracking_error", "/metrics"] {
+        assert_eq!(topics[topic].1, "protobuf", "{topic}");
+    }
+
+    let mut counts: HashMap<String, usize> = HashMap::new();
+    let mut last_time = 0u64;
+    let mut states = Vec::new();
+    let mut torques = Vec::new();
+    let mut tf_first = None;
+    let mut description = None;
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        assert!(m.log_time >= last_time, "log times are in order");
+        assert!(m.log_time >= EPOCH_NS);
+        last_time = m.log_time;
+        *counts.entry(m.channel.topic.clone()).or_default() += 1;
+        match m.channel.topic.as_str() {
+            "/joint_states" => states.push(foxglove::messages::JointStates::decode(&m.data[..]).unwrap()),
+            "/joint_torques" => torques.push(<JointTorquesMirror as prost::Message>::decode(&m.data[..]).unwrap()),
+            "/tf" => {
+                let tf = foxglove::messages::FrameTransforms::decode(&m.data[..]).unwrap();
+                for t in &tf.transforms {
+                    let q = t.rotation.as_ref().unwrap();
+                    assert!(((q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w) - 1.0).abs() < 1e-12, "unit quaternion");
+                }
+                if tf_first.is_none() {
+                    tf_first = Some(tf);
+                }
+            }
+            "/robot_description" => description = Some(m.data.to_vec()),
+            _ => {}
+        }
+    }
+    let n = run.log.len();
+    assert_eq!(counts["/joint_states"], n.div_ceil(5));
+    assert_eq!(counts["/joint_torques"], n.div_ceil(5));
+    assert_eq!(counts["/tracking_error"], n.div_ceil(5));
+    assert_eq!(counts["/tf"], n.div_ceil(10));
+    assert_eq!(counts["/metrics"], analytic.waypoints.len());
+    assert_eq!(counts["/robot_description"], 1);
+    assert_eq!(counts["/events"], run.phases.len(), "one event per phase");
+    // Decoded values are the logged ones.
+    let names = setup.chain.joint_names();
+    for (k, js) in states.iter().enumerate() {
+        let step = &run.log[5 * k];
+        for (i, j) in js.joints.iter().enumerate() {
+            assert_eq!(j.name, names[i]);
+            assert_eq!((j.position, j.velocity, j.effort), (Some(step.q[i]), Some(step.v[i]), Some(step.tau[i])));
+        }
+    }
+    for (k, t) in torques.iter().enumerate() {
+        let step = &run.log[5 * k];
+        assert_eq!(t.applied, step.tau);
+        assert_eq!(t.analytic, step.tau_ff);
+    }
+    // Every /tf child frame reaches "world".
+    let tf = tf_first.unwrap();
+    let parent: HashMap<&str, &str> =
+        tf.transforms.iter().map(|t| (t.child_frame_id.as_str(), t.parent_frame_id.as_str())).collect();
+    for t in &tf.transforms {
+        let mut f = t.child_frame_id.as_str();
+        for _ in 0..100 {
+            if f == "world" {
+                break;
+            }
+            f = parent.get(f).unwrap_or_else(|| panic!("frame {f} has no parent"));
+        }
+        assert_eq!(f, "world", "{} reaches world", t.child_frame_id);
+    }
+    assert!(parent.contains_key("left_gripper") && parent.contains_key("object") && parent.contains_key("table"));
+    // The URDF on /robot_description (CDR string) is the project's and parses.
+    let d = description.unwrap();
+    assert_eq!(&d[..4], &[0, 1, 0, 0], "CDR little-endian encapsulation");
+    let len = u32::from_le_bytes([d[4], d[5], d[6], d[7]]) as usize;
+    let text = std::str::from_utf8(&d[8..8 + len - 1]).unwrap();
+    assert_eq!(text, std::fs::read_to_string(repo("urdf/baxter.urdf")).unwrap());
+    postgrasp::model::RobotTree::from_urdf_str(text, "/robot_description").unwrap();
+    // Metadata and attachments.
+    let mut metadata = None;
+    let mut attachments = Vec::new();
+    for r in mcap::read::LinearReader::new(&bytes).unwrap() {
+        match r.unwrap() {
+            mcap::records::Record::Metadata(m) => metadata = Some(m),
+            mcap::records::Record::Attachment { header, .. } => attachments.push(header.name),
+            _ => {}
+        }
+    }
+    let m = metadata.expect("metadata record");
+    assert_eq!(m.name, "postgrasp");
+    assert_eq!(m.metadata["task"], "task3");
+    assert_eq!(m.metadata["grasp"], "4");
+    assert_eq!(m.metadata["status"], "ok");
+    attachments.sort();
+    assert_eq!(attachments, vec!["baxter.urdf", "scene.toml", "task3.toml"]);
+}
+
+#[test]
+fn corrupted_recording_is_rejected_and_files_are_deterministic() {
+    let dir = tempfile::tempdir().unwrap();
+    let (.., a) = record(dir.path(), "a.mcap");
+    let (.., b) = record(dir.path(), "b.mcap");
+    let bytes = std::fs::read(&a).unwrap();
+    assert_eq!(bytes, std::fs::read(&b).unwrap(), "same run, byte-identical recordings");
+    let mut bad = bytes.clone();
+    let k = bad.len() / 2;
+    bad[k] ^= 0x40;
+    let stream_ok = mcap::MessageStream::new(&bad).map(|s| s.collect::<Result<Vec<_>, _>>().is_ok()).unwrap_or(false);
+    assert!(!stream_ok, "a flipped byte in the middle of the file must be reported");
+}
+
+/// The committed Foxglove layout parses and plots only topics and fields that recordings contain.
+#[test]
+fn layout_refers_to_recorded_topics() {
+    let text = std::fs::read_to_string(repo("recordings/postgrasp.layout.json")).unwrap();
+    let layout: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let configs = layout["configById"].as_object().unwrap();
+    let urdf = &configs["3D!postgrasp"]["layers"]["baxter"];
+    assert_eq!(urdf["sourceType"], "topic");
+    assert_eq!(urdf["topic"], "/robot_description");
+    let fields: BTreeMap<&str, Vec<&str>> =
+        [("/joint_torques", vec!["applied", "analytic", "difference"]), ("/tracking_error", vec!["error", "max_abs"])]
+            .into_iter()
+            .collect();
+    let mut n = 0;
+    for (id, c) in configs {
+        if !id.starts_with("Plot!") {
+            continue;
+        }
+        for p in c["paths"].as_array().unwrap() {
+            let v = p["value"].as_str().unwrap();
+            let (topic, field) = v.split_once('.').unwrap();
+            let field = field.split('[').next().unwrap();
+            assert!(fields.get(topic).is_some_and(|f| f.contains(&field)), "{id}: {v}");
+            n += 1;
+        }
+    }
+    assert_eq!(n, 15, "14 torque curves (7 joints x applied, analytic) and the tracking error");
+}
