@@ -6,8 +6,8 @@ use std::path::PathBuf;
 /// Errors from loading models and running the analytic core on bad input.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    #[error("{path}: cannot read: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: cannot read: {error}")]
+    Io { path: PathBuf, error: std::io::Error },
 
     #[error("{path}:{line}:{column}: malformed XML: {message}")]
     Xml { path: String, line: u32, column: u32, message: String },

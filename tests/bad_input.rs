@@ -93,3 +93,58 @@ fn arm_whose_joints_are_missing() {
     let err = Chain::new(&tree, "base", "l", &ChainOptions::default()).unwrap_err().to_string();
     assert!(err.contains("joint 'j'") && err.contains("singular"), "{err}");
 }
+
+fn run_evaluate(args: &[&str], out: &std::path::Path) -> std::process::Output {
+    Command::cargo_bin("postgrasp")
+        .unwrap()
+        .current_dir(repo("."))
+        .arg("evaluate")
+        .args(args)
+        .arg("--quiet")
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
+/// Scene and task files in tests/corpus/{scene,task}: exit 2, a message naming the file and field, no output.
+#[test]
+fn bad_scene_and_task_files_are_rejected_by_the_binary() {
+    for (dir, flag) in [("scene", "--scene"), ("task", "--task")] {
+        for (path, _, expect) in corpus(dir) {
+            let tmp = tempfile::tempdir().unwrap();
+            let out = tmp.path().join("out");
+            let o = run_evaluate(&[flag, &path], &out);
+            let stderr = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(2), "{path}: {stderr}");
+            assert!(!stderr.contains("panicked"), "{path}: {stderr}");
+            let file = std::path::Path::new(&path).file_name().unwrap().to_string_lossy().into_owned();
+            assert!(
+                stderr.contains(&file) || expect.iter().any(|e| e.contains("nope.urdf")),
+                "{path}: names the file: {stderr}"
+            );
+            for e in &expect {
+                assert!(stderr.contains(e.as_str()), "{path}: lacks '{e}': {stderr}");
+            }
+            assert!(!out.join("report/summary.json").exists(), "{path}: wrote a summary");
+        }
+    }
+}
+
+/// Bad command lines: unknown task file, unknown grasp, contradictory or malformed flags.
+#[test]
+fn bad_command_lines_exit_2() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (args, expect) in [
+        (vec!["--task", "tasks/task9.toml"], "tasks/task9.toml"),
+        (vec!["--grasps", "0"], "no grasp 0"),
+        (vec!["--grasps", "x"], "invalid"),
+        (vec!["--task", "tasks/task1.toml", "--task", "tasks/task1.toml"], "two tasks are named 'task1'"),
+        (vec!["--gravity", "sideways"], "invalid value"),
+    ] {
+        let o = run_evaluate(&args, tmp.path());
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(expect) && !stderr.contains("panicked"), "{args:?}: {stderr}");
+    }
+}

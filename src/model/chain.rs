@@ -265,7 +265,7 @@ impl Chain {
                 || b.inertia.inertia_com().iter().all(|&x| x == 0.0)
             {
                 return Err(err(format!(
-                    "the body moved by joint '{}' (links {}) has mass {} and no positive-definite inertia: the mass matrix would be singular",
+                    "the body moved by joint '{}' (links {}) has mass {:e} and no positive-definite inertia: the mass matrix would be singular",
                     b.joint_name,
                     b.links.join(", "),
                     b.inertia.mass

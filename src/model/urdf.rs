@@ -127,7 +127,7 @@ impl RobotTree {
     /// Read and validate a URDF file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io { path: path.to_path_buf(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|error| Error::Io { path: path.to_path_buf(), error })?;
         Self::from_urdf_str(&text, &path.display().to_string())
     }
 
