@@ -301,6 +301,9 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
 
 /// Exit code for an error: 2 when the user's input is at fault.
 fn exit_code(e: &anyhow::Error) -> i32 {
+    if e.chain().any(|c| c.is::<crate::commands::simulate::Interrupted>()) {
+        return 130;
+    }
     let input = e.chain().any(|c| c.is::<BadInput>() || c.is::<crate::error::Error>());
     if input {
         2
@@ -322,6 +325,8 @@ pub fn main() -> i32 {
         let loc = info.location().map(|l| format!(" ({}:{})", l.file(), l.line())).unwrap_or_default();
         eprintln!("postgrasp: internal error, please report it: {msg}{loc}");
     }));
+    // Ctrl-C / SIGTERM: long commands stop at a point where nothing is half-written.
+    let _ = ctrlc::set_handler(crate::interrupt::request);
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {

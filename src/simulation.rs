@@ -69,6 +69,8 @@ pub enum SimStatus {
     Misplaced {
         error: f64,
     },
+    /// Stopped by Ctrl-C before it finished (nothing of it is written).
+    Interrupted,
 }
 
 impl SimStatus {
@@ -80,6 +82,7 @@ impl SimStatus {
             SimStatus::Saturated { .. } => "saturated",
             SimStatus::Diverged { .. } => "diverged",
             SimStatus::Misplaced { .. } => "misplaced",
+            SimStatus::Interrupted => "interrupted",
         }
     }
 }
@@ -284,6 +287,10 @@ pub fn simulate_run(setup: &Setup, task: &Task, grasp: &Grasp, opts: &SimOptions
         replay_rms: 0.0,
         grasp_offset: [f64::NAN; 3],
     };
+    if crate::interrupt::requested() {
+        summary.status = SimStatus::Interrupted;
+        return Ok(SimResult { summary, phases: vec![], log: vec![] });
+    }
     let (phases, refs, grasp_start, release_start) = match references(setup, task, grasp, dt) {
         Ok(r) => r,
         Err(status) => {
@@ -315,6 +322,11 @@ pub fn simulate_run(setup: &Setup, task: &Task, grasp: &Grasp, opts: &SimOptions
     let mut first_sat: Option<(f64, String)> = None;
     for (k, r) in refs.iter().enumerate() {
         let t = k as f64 * dt;
+        if k % 100 == 0 && crate::interrupt::requested() {
+            summary.status = SimStatus::Interrupted;
+            summary.steps = k;
+            return Ok(SimResult { summary, phases, log: vec![] });
+        }
         if k == grasp_start {
             // Fix the object to the hand where it actually is; plant and controller models follow.
             if let Some(wrist_from_object) = sim.attach_object(wrist) {

@@ -123,6 +123,8 @@ pub enum RunStatus {
         lower: f64,
         upper: f64,
     },
+    /// Not run: the sweep was interrupted (Ctrl-C) first.
+    Interrupted,
 }
 
 impl RunStatus {
@@ -132,6 +134,7 @@ impl RunStatus {
             RunStatus::Ok => "ok",
             RunStatus::IkFailed { .. } => "ik_failed",
             RunStatus::JointLimit { .. } => "joint_limit",
+            RunStatus::Interrupted => "interrupted",
         }
     }
 
@@ -146,6 +149,7 @@ impl RunStatus {
             RunStatus::JointLimit { phase, waypoint, joint, value, lower, upper } => {
                 format!("joint_limit in {phase} at waypoint {waypoint}: {joint} = {value:.4} rad outside [{lower}, {upper}]")
             }
+            RunStatus::Interrupted => "interrupted before it ran".into(),
         }
     }
 }
@@ -241,6 +245,10 @@ pub fn evaluate_run(setup: &Setup, task: &Task, grasp: &Grasp) -> Result<RunResu
         waypoints: Vec::new(),
         metrics: None,
     };
+    if crate::interrupt::requested() {
+        result.status = RunStatus::Interrupted;
+        return Ok(result);
+    }
     let iters = setup.scene.ik.max_iterations;
     let pre = solve_pose(
         chain,

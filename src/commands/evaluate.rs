@@ -306,6 +306,8 @@ struct GraspSummary {
 #[derive(Serialize)]
 struct Summary<'a> {
     postgrasp_version: &'a str,
+    /// True when Ctrl-C stopped the sweep: runs with status `interrupted` did not run.
+    interrupted: bool,
     scene: &'a str,
     scene_description: &'a str,
     gravity: bool,
@@ -344,6 +346,7 @@ fn summary<'a>(inputs: &'a Inputs, outcomes: &'a [TaskOutcome], norm: Norm) -> S
     }
     Summary {
         postgrasp_version: env!("CARGO_PKG_VERSION"),
+        interrupted: crate::interrupt::requested(),
         scene: &s.source,
         scene_description: &s.description,
         gravity: inputs.setup.gravity,
@@ -530,6 +533,12 @@ fn report_md(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm) -> String {
     let s = &inputs.setup.scene;
     let mut md = String::new();
     let _ = writeln!(md, "# postgrasp report\n");
+    if crate::interrupt::requested() {
+        let _ = writeln!(
+            md,
+            "**This sweep was interrupted (Ctrl-C): runs marked `interrupted` did not run or were not written.**\n"
+        );
+    }
     let _ = writeln!(md, "Scene: `{}`. {}\n", s.source, s.description);
     let p = s.object.base_from_object.translation.vector;
     let _ = writeln!(

@@ -97,6 +97,7 @@ fn status_line(r: &SimSummary) -> String {
         }
         S::Diverged { time, joint, error } => format!("diverged: {joint} off by {error:.3} rad at t = {time:.3} s"),
         S::Misplaced { error } => format!("misplaced by {error:.4} m"),
+        S::Interrupted => "interrupted (nothing written)".into(),
     }
 }
 
@@ -133,7 +134,8 @@ fn sim_summary_csv(w: &mut dyn Write, summaries: &[SimSummary], joints: &[&str])
         row.push(r.saturation_steps.to_string());
         row.extend([r.replay_max, r.replay_rms].map(fmt_f64));
         for v in [&r.rms_tau_diff, &r.max_tau_diff, &r.rel_rms_tau_diff] {
-            row.extend(v.iter().map(|x| fmt_f64(*x)));
+            // Runs that never ran (interrupted, ik_failed) have no per-joint values.
+            row.extend((0..joints.len()).map(|i| v.get(i).map_or(String::new(), |x| fmt_f64(*x))));
         }
         wr.write_record(&row)?;
     }
@@ -197,7 +199,9 @@ fn showcase(inputs: &Inputs, summaries: &[SimSummary]) -> anyhow::Result<Option<
         return Ok(None);
     };
     let (t, g) = (i / ng, i % ng);
-    Ok(Some(simulate_run(&inputs.setup, &inputs.tasks[t], &inputs.grasps[g], &SimOptions::default())?))
+    let r = simulate_run(&inputs.setup, &inputs.tasks[t], &inputs.grasps[g], &SimOptions::default())?;
+    // Interrupted meanwhile: no figure rather than an empty one.
+    Ok((r.summary.status == crate::simulation::SimStatus::Ok && !r.log.is_empty()).then_some(r))
 }
 
 fn write_sim_report(
@@ -280,5 +284,18 @@ pub fn run_sweep(args: &SweepArgs) -> anyhow::Result<()> {
         println!("{} simulated runs: {}", summaries.len(), c.join(", "));
         println!("wrote {}", report.display());
     }
+    if crate::interrupt::requested() {
+        let done = summaries.iter().filter(|s| s.status != crate::simulation::SimStatus::Interrupted).count();
+        anyhow::bail!(Interrupted(format!(
+            "sweep interrupted: {done} of {} simulated runs finished and were written; the summaries in {} list every run's status",
+            summaries.len(),
+            args.out.join("report").display()
+        )));
+    }
     Ok(())
 }
+
+/// The sweep stopped on Ctrl-C (exit code 130).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct Interrupted(pub String);

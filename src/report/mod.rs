@@ -10,10 +10,10 @@ use std::path::{Path, PathBuf};
 
 /// Error writing an output file; names the file.
 #[derive(Debug, thiserror::Error)]
-#[error("cannot write {path}: {source}")]
+#[error("cannot write {path}: {error}")]
 pub struct WriteError {
     pub path: PathBuf,
-    pub source: std::io::Error,
+    pub error: std::io::Error,
 }
 
 fn tmp_path(path: &Path) -> PathBuf {
@@ -26,7 +26,7 @@ fn tmp_path(path: &Path) -> PathBuf {
 /// flushed, synced and renamed over `path`. On any error the temp file is removed.
 pub fn write_atomic(path: &Path, fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), WriteError> {
     let tmp = tmp_path(path);
-    let wrap = |source| WriteError { path: path.to_path_buf(), source };
+    let wrap = |error| WriteError { path: path.to_path_buf(), error };
     let result = (|| {
         let file = File::create(&tmp)?;
         let mut w = BufWriter::new(file);

@@ -48,6 +48,18 @@ fn render(fig: &impl Drawable) -> Result<Figure, String> {
     Ok(Figure { svg, png })
 }
 
+/// An axis range from data bounds: widened when empty, degenerate or non-finite
+/// (plotters would search ticks forever on an infinite range).
+fn finite_range(lo: f64, hi: f64) -> (f64, f64) {
+    if !(lo.is_finite() && hi.is_finite()) {
+        (0.0, 1.0)
+    } else if lo < hi {
+        (lo, hi)
+    } else {
+        (lo - 0.5, lo + 0.5)
+    }
+}
+
 fn e<E: std::fmt::Debug>(x: E) -> String {
     format!("{x:?}")
 }
@@ -87,7 +99,7 @@ impl Drawable for Heatmap<'_> {
         let (grasps, rows) = (self.grasps, self.rows);
         let finite = rows.iter().flatten().copied().filter(|x| x.is_finite());
         let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-        let (lo, hi) = if lo < hi { (lo, hi) } else { (lo - 0.5, lo + 0.5) };
+        let (lo, hi) = finite_range(lo, hi);
         let n_wp = rows.iter().map(Vec::len).max().unwrap_or(1).max(2);
         root.fill(&WHITE).map_err(e)?;
         let root = root.titled(self.title, (FONT, 22)).map_err(e)?;
@@ -174,7 +186,13 @@ impl Drawable for MetricsPlot<'_> {
     fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> DrawResult {
         let gmin = self.grasps.iter().copied().min().unwrap_or(1) as f64;
         let gmax = self.grasps.iter().copied().max().unwrap_or(1) as f64;
-        let lo = self.normalised.iter().flatten().flat_map(|v| v.iter().copied()).fold(1.0f64, f64::min);
+        let lo = self
+            .normalised
+            .iter()
+            .flatten()
+            .flat_map(|v| v.iter().copied())
+            .filter(|x| x.is_finite())
+            .fold(1.0f64, f64::min);
         let ymin = ((lo - 0.05) * 20.0).floor() / 20.0;
         root.fill(&WHITE).map_err(e)?;
         let root = root.titled(self.title, (FONT, 22)).map_err(e)?;
@@ -267,7 +285,9 @@ impl Drawable for TorquePlot<'_> {
             let (lo, hi) = self.applied[i]
                 .iter()
                 .chain(&self.analytic[i])
+                .filter(|x| x.is_finite())
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+            let (lo, hi) = finite_range(lo, hi);
             let pad = ((hi - lo) * 0.08).max(1e-3);
             let decimals = (2.0 - (hi - lo + 2.0 * pad).log10().floor()).clamp(0.0, 6.0) as usize;
             let mut chart = ChartBuilder::on(panel)
