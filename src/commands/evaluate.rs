@@ -281,6 +281,8 @@ struct TaskSummary<'a> {
     duration: f64,
     sample_rate: f64,
     segments: Vec<SegmentSummary<'a>>,
+    /// The task file exactly as read.
+    task_toml: &'a str,
     best_tov: Option<usize>,
     best_tme: Option<usize>,
     best_tem: Option<usize>,
@@ -317,6 +319,8 @@ struct Summary<'a> {
     object_position: [f64; 3],
     start: Vec<(String, f64)>,
     grasps: Vec<GraspSummary>,
+    /// The scene file exactly as read (every parameter used, IK and controller settings included).
+    scene_toml: &'a str,
     tasks: Vec<TaskSummary<'a>>,
     runs: Vec<RunSummary<'a>>,
     status_counts: std::collections::BTreeMap<&'static str, usize>,
@@ -374,6 +378,7 @@ fn summary<'a>(inputs: &'a Inputs, outcomes: &'a [TaskOutcome], norm: Norm) -> S
                 }
             })
             .collect(),
+        scene_toml: &s.source_text,
         tasks: outcomes
             .iter()
             .map(|o| TaskSummary {
@@ -381,6 +386,7 @@ fn summary<'a>(inputs: &'a Inputs, outcomes: &'a [TaskOutcome], norm: Norm) -> S
                 description: &o.task.description,
                 duration: o.task.duration(),
                 sample_rate: o.task.sample_rate,
+                task_toml: &o.task.source_text,
                 segments: o
                     .task
                     .segments
