@@ -2,6 +2,7 @@
 //! waypoint ([`bundle`]).
 
 pub mod bundle;
+pub mod pareto;
 pub mod pointwise;
 pub mod selection;
 

@@ -1,0 +1,158 @@
+//! Multi-objective grasp selection over three objectives, all **minimised**
+//! (pass e.g. `(1 − H_TOV/max, H_TME/max, H_TEM/max)`).
+//!
+//! - [`pareto_ranks`]: non-dominated sorting (Deb et al. 2002): rank 0 is the
+//!   Pareto front, rank 1 the front of the rest, and so on. `a` dominates `b`
+//!   when it is no worse in every objective and better in one; equal points do
+//!   not dominate each other and share a rank.
+//! - [`weighted_sum_choice`]: the point minimising `w·x` (ties to the lowest index).
+//! - [`supported`]: whether some weighted sum with non-negative weights selects a
+//!   front point, i.e. `max_{w ∈ simplex} min_q w·(q − p) ≥ 0` over the other
+//!   front points q. Points failing it lie in a non-convex part of the front: no
+//!   weighted sum picks them, whatever the weights.
+//! - [`ideal_nadir`], [`knee`]: the front's best and worst value per objective, and
+//!   the front point closest to the ideal after scaling each objective to the
+//!   ideal-nadir range (the compromise or knee solution).
+
+/// Objective vector, minimised.
+pub type Point = [f64; 3];
+
+/// `a` dominates `b`: no worse everywhere, strictly better somewhere.
+#[must_use]
+pub fn dominates(a: &Point, b: &Point) -> bool {
+    a.iter().zip(b).all(|(x, y)| x <= y) && a.iter().zip(b).any(|(x, y)| x < y)
+}
+
+/// Rank of every point (0 = Pareto front). O(n²) comparisons.
+#[must_use]
+pub fn pareto_ranks(points: &[Point]) -> Vec<usize> {
+    let n = points.len();
+    let mut dominated_by = vec![0usize; n];
+    let mut dominates_list: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for i in 0..n {
+        for j in 0..n {
+            if i != j && dominates(&points[i], &points[j]) {
+                dominates_list[i].push(j);
+                dominated_by[j] += 1;
+            }
+        }
+    }
+    let mut rank = vec![usize::MAX; n];
+    let mut current: Vec<usize> = (0..n).filter(|&i| dominated_by[i] == 0).collect();
+    let mut r = 0;
+    while !current.is_empty() {
+        let mut next = Vec::new();
+        for &i in &current {
+            rank[i] = r;
+            for &j in &dominates_list[i] {
+                dominated_by[j] -= 1;
+                if dominated_by[j] == 0 {
+                    next.push(j);
+                }
+            }
+        }
+        next.sort_unstable();
+        current = next;
+        r += 1;
+    }
+    rank
+}
+
+/// Index minimising `weights · x` (ties to the lowest index); `None` for no points.
+#[must_use]
+pub fn weighted_sum_choice(points: &[Point], weights: &[f64; 3]) -> Option<usize> {
+    let cost = |p: &Point| p.iter().zip(weights).map(|(x, w)| x * w).sum::<f64>();
+    (0..points.len()).fold(None, |best: Option<usize>, i| match best {
+        Some(b) if cost(&points[b]) <= cost(&points[i]) => Some(b),
+        _ => Some(i),
+    })
+}
+
+/// Golden-section maximum of a concave function on [lo, hi].
+fn max_concave(mut lo: f64, mut hi: f64, f: impl Fn(f64) -> f64) -> f64 {
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut a, mut b) = (hi - g * (hi - lo), lo + g * (hi - lo));
+    let (mut fa, mut fb) = (f(a), f(b));
+    for _ in 0..80 {
+        if fa < fb {
+            lo = a;
+            a = b;
+            fa = fb;
+            b = lo + g * (hi - lo);
+            fb = f(b);
+        } else {
+            hi = b;
+            b = a;
+            fb = fa;
+            a = hi - g * (hi - lo);
+            fa = f(a);
+        }
+    }
+    f(lo).max(f(hi)).max(fa).max(fb)
+}
+
+/// `max_{w ∈ simplex} min_{q ≠ p} w·(q − p)` for point `i` among `front`.
+/// Nested golden-section search: the inner function is concave (a minimum of
+/// linear functions), and so is its partial maximum over `w₂`.
+#[must_use]
+pub fn support_margin(front: &[Point], i: usize) -> f64 {
+    let p = front[i];
+    let diffs: Vec<Point> = front
+        .iter()
+        .enumerate()
+        .filter(|(j, q)| *j != i && *q != &p)
+        .map(|(_, q)| [q[0] - p[0], q[1] - p[1], q[2] - p[2]])
+        .collect();
+    if diffs.is_empty() {
+        return f64::INFINITY;
+    }
+    let f = |w1: f64, w2: f64| {
+        let w3 = (1.0 - w1 - w2).max(0.0);
+        diffs.iter().map(|d| d[0] * w1 + d[1] * w2 + d[2] * w3).fold(f64::INFINITY, f64::min)
+    };
+    max_concave(0.0, 1.0, |w1| max_concave(0.0, 1.0 - w1, |w2| f(w1, w2)))
+}
+
+/// Whether a weighted sum with non-negative weights can select front point `i`
+/// (margin ≥ −1e-12 times the objectives' scale: points on a flat part of the
+/// convex hull count as supported).
+#[must_use]
+pub fn supported(front: &[Point], i: usize) -> bool {
+    let scale = front.iter().flat_map(|p| p.iter()).fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
+    support_margin(front, i) >= -1e-12 * scale
+}
+
+/// Best and worst value per objective over the points of rank 0.
+#[must_use]
+pub fn ideal_nadir(points: &[Point], ranks: &[usize]) -> Option<(Point, Point)> {
+    let front: Vec<&Point> = points.iter().zip(ranks).filter(|(_, &r)| r == 0).map(|(p, _)| p).collect();
+    if front.is_empty() {
+        return None;
+    }
+    let mut ideal = [f64::INFINITY; 3];
+    let mut nadir = [f64::NEG_INFINITY; 3];
+    for p in front {
+        for k in 0..3 {
+            ideal[k] = ideal[k].min(p[k]);
+            nadir[k] = nadir[k].max(p[k]);
+        }
+    }
+    Some((ideal, nadir))
+}
+
+/// The front point closest to the ideal point with every objective scaled to
+/// its ideal-nadir range (objectives that do not vary on the front are ignored).
+#[must_use]
+pub fn knee(points: &[Point], ranks: &[usize]) -> Option<usize> {
+    let (ideal, nadir) = ideal_nadir(points, ranks)?;
+    let dist = |p: &Point| -> f64 {
+        (0..3)
+            .filter(|&k| nadir[k] > ideal[k])
+            .map(|k| ((p[k] - ideal[k]) / (nadir[k] - ideal[k])).powi(2))
+            .sum::<f64>()
+    };
+    (0..points.len()).filter(|&i| ranks[i] == 0).fold(None, |best: Option<usize>, i| match best {
+        Some(b) if dist(&points[b]) <= dist(&points[i]) => Some(b),
+        _ => Some(i),
+    })
+}
