@@ -9,7 +9,7 @@ use proptest::prelude::*;
 fn brute_ranks(points: &[Point]) -> Vec<usize> {
     let mut rank = vec![usize::MAX; points.len()];
     let mut r = 0;
-    while rank.iter().any(|&x| x == usize::MAX) {
+    while rank.contains(&usize::MAX) {
         let layer: Vec<usize> = (0..points.len())
             .filter(|&i| {
                 rank[i] == usize::MAX
