@@ -108,6 +108,27 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Compare the grasps of one task as a three-objective problem: Pareto ranks, weighted sums, knee.
+    Pareto {
+        /// Scene file (default: the embedded scenes/paper.toml).
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        /// Task file.
+        #[arg(long)]
+        task: PathBuf,
+        /// Grasp numbers (default: all of the scene's grasps).
+        #[arg(long, value_delimiter = ',')]
+        grasps: Option<Vec<usize>>,
+        /// Weights of (1 − H_TOV/max, H_TME/max, H_TEM/max) for the weighted-sum choice.
+        #[arg(long, value_parser = triple, default_value = "1,1,1")]
+        weights: [f64; 3],
+        /// Output directory (report/pareto_<task>.*).
+        #[arg(long, default_value = "recordings")]
+        out: PathBuf,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Simulate one task x grasp in rapier with computed-torque control and compare with the analytic core.
     Simulate {
         /// Scene file (default: the embedded scenes/paper.toml).
@@ -272,6 +293,16 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
                 span,
                 step,
                 margin,
+                quiet,
+            })?;
+        }
+        Command::Pareto { scene, task, grasps, weights, out, quiet } => {
+            crate::commands::pareto::run(&crate::commands::pareto::ParetoArgs {
+                scene,
+                task,
+                grasps,
+                weights,
+                out,
                 quiet,
             })?;
         }

@@ -2,5 +2,6 @@
 
 pub mod dynamics;
 pub mod evaluate;
+pub mod pareto;
 pub mod reach;
 pub mod simulate;

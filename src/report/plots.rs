@@ -323,3 +323,153 @@ impl Drawable for TorquePlot<'_> {
         Ok(())
     }
 }
+
+/// One candidate in the Pareto figures: label, minimised costs, rank, supported.
+pub struct ParetoPoint {
+    pub label: String,
+    pub cost: [f64; 3],
+    pub rank: usize,
+    pub supported: bool,
+}
+
+const COST_NAMES: [&str; 3] = ["1 − H_TOV/max", "H_TME/max", "H_TEM/max"];
+
+/// The three 2D projections of the candidates' costs, the front highlighted
+/// (filled: supported; ring: Pareto-optimal but no weighted sum selects it).
+pub fn pareto_projections(title: &str, points: &[ParetoPoint]) -> Result<Figure, String> {
+    render(&Projections { title, points })
+}
+
+struct Projections<'a> {
+    title: &'a str,
+    points: &'a [ParetoPoint],
+}
+
+impl Drawable for Projections<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1500, 520)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> DrawResult {
+        root.fill(&WHITE).map_err(e)?;
+        let root = root.titled(self.title, (FONT, 22)).map_err(e)?;
+        let panels = root.split_evenly((1, 3));
+        for (panel, (kx, ky)) in panels.iter().zip([(0usize, 1usize), (0, 2), (1, 2)]) {
+            let range = |k: usize| {
+                let (lo, hi) = self
+                    .points
+                    .iter()
+                    .map(|p| p.cost[k])
+                    .filter(|x| x.is_finite())
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+                let (lo, hi) = finite_range(lo, hi);
+                let pad = (hi - lo) * 0.08;
+                (lo - pad)..(hi + pad)
+            };
+            let mut chart = ChartBuilder::on(panel)
+                .margin(14)
+                .x_label_area_size(45)
+                .y_label_area_size(65)
+                .build_cartesian_2d(range(kx), range(ky))
+                .map_err(e)?;
+            chart
+                .configure_mesh()
+                .x_desc(COST_NAMES[kx])
+                .y_desc(COST_NAMES[ky])
+                .x_label_formatter(&|v| format!("{v:.3}"))
+                .y_label_formatter(&|v| format!("{v:.3}"))
+                .label_style((FONT, 13))
+                .axis_desc_style((FONT, 15))
+                .draw()
+                .map_err(e)?;
+            for p in self.points {
+                let xy = (p.cost[kx], p.cost[ky]);
+                let colour = if p.rank == 0 { RGBColor(210, 30, 30) } else { RGBColor(120, 120, 140) };
+                let style = if p.rank == 0 && !p.supported { colour.stroke_width(2) } else { colour.filled() };
+                chart.draw_series(std::iter::once(Circle::new(xy, 6, style))).map_err(e)?;
+                chart
+                    .draw_series(std::iter::once(Text::new(p.label.clone(), xy, (FONT, 13).into_font())))
+                    .map_err(e)?;
+            }
+        }
+        root.present().map_err(e)?;
+        Ok(())
+    }
+}
+
+/// Parallel coordinates: one polyline per candidate across the three costs (front in red).
+pub fn parallel_coordinates(title: &str, points: &[ParetoPoint]) -> Result<Figure, String> {
+    render(&Parallel { title, points })
+}
+
+struct Parallel<'a> {
+    title: &'a str,
+    points: &'a [ParetoPoint],
+}
+
+impl Drawable for Parallel<'_> {
+    fn size(&self) -> (u32, u32) {
+        (900, 520)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> DrawResult {
+        root.fill(&WHITE).map_err(e)?;
+        let root = root.titled(self.title, (FONT, 22)).map_err(e)?;
+        // Each axis scaled to [0, 1] over the candidates.
+        let bounds: Vec<(f64, f64)> = (0..3)
+            .map(|k| {
+                let (lo, hi) = self
+                    .points
+                    .iter()
+                    .map(|p| p.cost[k])
+                    .filter(|x| x.is_finite())
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+                finite_range(lo, hi)
+            })
+            .collect();
+        let mut chart = ChartBuilder::on(&root)
+            .margin(20)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d(-0.2f64..2.2f64, -0.05f64..1.05f64)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(3)
+            .x_label_formatter(&|x| {
+                let k = x.round();
+                if (x - k).abs() < 1e-6 && (0.0..=2.0).contains(&k) {
+                    COST_NAMES[k as usize].to_string()
+                } else {
+                    String::new()
+                }
+            })
+            .y_desc("cost scaled to the candidates' range (0 best)")
+            .label_style((FONT, 14))
+            .axis_desc_style((FONT, 15))
+            .draw()
+            .map_err(e)?;
+        let mut order: Vec<&ParetoPoint> = self.points.iter().collect();
+        order.sort_by_key(|p| std::cmp::Reverse(p.rank.min(1)));
+        for p in order {
+            let pts: Vec<(f64, f64)> =
+                (0..3).map(|k| (k as f64, (p.cost[k] - bounds[k].0) / (bounds[k].1 - bounds[k].0))).collect();
+            let colour = if p.rank == 0 { RGBColor(210, 30, 30) } else { RGBColor(150, 150, 165) };
+            chart
+                .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(if p.rank == 0 { 3 } else { 1 })))
+                .map_err(e)?;
+            if let Some(&last) = pts.last() {
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        p.label.clone(),
+                        (last.0 + 0.03, last.1),
+                        (FONT, 13).into_font(),
+                    )))
+                    .map_err(e)?;
+            }
+        }
+        root.present().map_err(e)?;
+        Ok(())
+    }
+}
