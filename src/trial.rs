@@ -269,37 +269,32 @@ pub fn evaluate_run(setup: &Setup, task: &Task, grasp: &Grasp) -> Result<RunResu
         };
         return Ok(result);
     }
-    let at = solve_pose(
-        chain,
-        &mut data,
-        setup.frame,
-        &(base_from_object0 * grasp.object_from_grasp),
-        &pre.q,
-        &setup.q_start,
-        iters,
-    );
+    // Down to the grasp along a straight line, by the same redundancy flow as the task,
+    // so that the simulation, which executes this descent, starts the task from the same q.
+    let descent = setup.descent(grasp);
+    let opts = setup.flow_options();
+    let times = descent.times(task.sample_rate);
+    let q_grasp = match follow_path(chain, &mut data, setup.frame, &descent, &times, &pre.q, &setup.q_start, opts) {
+        Ok(t) => t.q.last().cloned().unwrap_or_else(|| pre.q.clone()),
+        Err(f) => {
+            result.q_pregrasp = Some(pre.q);
+            result.status = RunStatus::IkFailed {
+                phase: "descend".into(),
+                waypoint: f.waypoint,
+                position_error: f.position_error,
+                orientation_error: f.orientation_error,
+                reason: f.reason,
+            };
+            return Ok(result);
+        }
+    };
     result.q_pregrasp = Some(pre.q);
-    if !at.converged {
-        result.status = RunStatus::IkFailed {
-            phase: "grasp".into(),
-            waypoint: 0,
-            position_error: at.position_error,
-            orientation_error: at.orientation_error,
-            reason: format!("no solution within {iters} iterations"),
-        };
-        return Ok(result);
-    }
-    result.q_grasp = Some(at.q.clone());
+    result.q_grasp = Some(q_grasp.clone());
 
     let path = GraspPath { task, base_from_object0, object_from_grasp: grasp.object_from_grasp };
     let wps = path.waypoints();
     let times: Vec<f64> = wps.iter().map(|w| w.t).collect();
-    let opts = FlowOptions {
-        null_space_gain: setup.scene.ik.null_space_gain,
-        substeps: setup.scene.ik.substeps,
-        ..FlowOptions::default()
-    };
-    let traj = match follow_path(chain, &mut data, setup.frame, &path, &times, &at.q, &setup.q_start, opts) {
+    let traj = match follow_path(chain, &mut data, setup.frame, &path, &times, &q_grasp, &setup.q_start, opts) {
         Ok(t) => t,
         Err(f) => {
             result.status = RunStatus::IkFailed {

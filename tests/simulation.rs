@@ -93,3 +93,28 @@ fn simulation_is_deterministic() {
         assert!(x.q == y.q && x.v == y.v && x.tau == y.tau && x.base_from_object == y.base_from_object, "t = {}", x.t);
     }
 }
+
+/// The analytic pipeline and the simulation reach the grasp by the same descent flow:
+/// the simulation's reference at the start of the task is the analytic run's first waypoint
+/// (sampled at 50 Hz there and 1 kHz here, so equal to integration accuracy), and the
+/// analytic q at every task waypoint is the simulation's reference at that time.
+#[test]
+fn simulation_follows_the_analytic_trajectory() {
+    let s = setup();
+    let task = task(2);
+    let g = &s.scene.grasps[5];
+    let analytic = postgrasp::trial::evaluate_run(&s, &task, g).unwrap();
+    let sim = simulate_run(&s, &task, g, &SimOptions::default()).unwrap();
+    let t = &s.scene.timing;
+    let t0 = t.approach + t.descend + t.hold;
+    let mut worst = 0.0f64;
+    for w in analytic.waypoints.iter().take(analytic.waypoints.len() - 1) {
+        let k = ((t0 + w.t) / sim.summary.dt).round() as usize;
+        let step = &sim.log[k];
+        assert!((step.t - (t0 + w.t)).abs() < 1e-9);
+        for i in 0..7 {
+            worst = worst.max((step.q_ref[i] - w.q[i]).abs());
+        }
+    }
+    assert!(worst <= 1e-6, "analytic and simulated references differ by {worst:e} rad");
+}
