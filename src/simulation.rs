@@ -11,7 +11,7 @@ use crate::control::ComputedTorque;
 use crate::data::Data;
 use crate::dynamics::rnea;
 use crate::error::Error;
-use crate::kinematics::ik::{follow_path, solve_pose};
+use crate::kinematics::ik::follow_path;
 use crate::kinematics::{frame_placement, ik::PathFailure};
 use crate::model::{Chain, Payload};
 use crate::planning::{sample_times, Grasp, GraspPath, LinePath, Task, TimeLaw};
@@ -171,28 +171,18 @@ fn references(
     phases.extend(task.segments.iter().map(|s| s.name.clone()));
     phases.extend(["release".to_string(), "retreat".to_string()]);
     let mut refs = Vec::new();
-    let pre = solve_pose(
-        chain,
-        &mut data,
-        setup.frame,
-        &(x0 * grasp.object_from_pregrasp),
-        &setup.q_start,
-        &setup.q_start,
-        setup.scene.ik.max_iterations,
-    );
-    if !pre.converged {
-        return Err(SimStatus::IkFailed {
-            phase: "pregrasp".into(),
-            waypoint: 0,
-            position_error: pre.position_error,
-            orientation_error: pre.orientation_error,
-        });
-    }
+    let approach = setup.approach(grasp, rate).map_err(|status| match status {
+        crate::trial::RunStatus::IkFailed { phase, waypoint, position_error, orientation_error, .. } => {
+            SimStatus::IkFailed { phase, waypoint, position_error, orientation_error }
+        }
+        _ => SimStatus::Interrupted,
+    })?;
+    let pre = &approach.q_pregrasp;
     // Approach: minimum jerk in joint space.
     let n = (timing.approach * rate).round() as usize;
     for k in 0..n {
         let (s, ds, dds) = TimeLaw::MinimumJerk.eval(k as f64 * dt, timing.approach);
-        let d: Vec<f64> = pre.q.iter().zip(&setup.q_start).map(|(a, b)| a - b).collect();
+        let d: Vec<f64> = pre.iter().zip(&setup.q_start).map(|(a, b)| a - b).collect();
         refs.push(Reference {
             phase: 0,
             q: setup.q_start.iter().zip(&d).map(|(q, d)| q + d * s).collect(),
@@ -207,20 +197,8 @@ fn references(
                 refs.push(Reference { phase, q: t.q[k].clone(), v: t.v[k].clone(), a: t.a[k].clone() });
             }
         };
-    let descent = setup.descent(grasp);
-    let d = follow_path(
-        chain,
-        &mut data,
-        setup.frame,
-        &descent,
-        &sample_times(descent.duration, rate),
-        &pre.q,
-        &setup.q_start,
-        opts,
-    )
-    .map_err(|f| path_failure("descend", f))?;
-    let q_grasp = d.q.last().cloned().unwrap_or_default();
-    push_traj(&mut refs, 1, d, false);
+    let q_grasp = approach.q_grasp().to_vec();
+    push_traj(&mut refs, 1, approach.descent, false);
     let grasp_start = refs.len();
     let zeros = vec![0.0; chain.nv()];
     for _ in 0..(timing.hold * rate).round() as usize {

@@ -78,6 +78,45 @@ impl Setup {
         }
     }
 
+    /// IK from the start posture to the pre-grasp, then the straight descent to the
+    /// grasp by the redundancy flow sampled at `rate` (per second). The analytic
+    /// pipeline and the simulation both start the task from its end.
+    pub fn approach(&self, grasp: &Grasp, rate: f64) -> Result<Approach, RunStatus> {
+        let mut data = Data::new(&self.chain);
+        let iters = self.scene.ik.max_iterations;
+        let target = self.scene.object.base_from_object * grasp.object_from_pregrasp;
+        let pre = solve_pose(&self.chain, &mut data, self.frame, &target, &self.q_start, &self.q_start, iters);
+        if !pre.converged {
+            return Err(RunStatus::IkFailed {
+                phase: "pregrasp".into(),
+                waypoint: 0,
+                position_error: pre.position_error,
+                orientation_error: pre.orientation_error,
+                reason: format!("no solution within {iters} iterations"),
+            });
+        }
+        let line = self.descent(grasp);
+        let times = line.times(rate);
+        match follow_path(&self.chain, &mut data, self.frame, &line, &times, &pre.q, &self.q_start, self.flow_options())
+        {
+            Ok(descent) if !descent.q.is_empty() => Ok(Approach { q_pregrasp: pre.q, descent }),
+            Ok(_) => Err(RunStatus::IkFailed {
+                phase: "descend".into(),
+                waypoint: 0,
+                position_error: f64::NAN,
+                orientation_error: f64::NAN,
+                reason: "no waypoints".into(),
+            }),
+            Err(f) => Err(RunStatus::IkFailed {
+                phase: "descend".into(),
+                waypoint: f.waypoint,
+                position_error: f.position_error,
+                orientation_error: f.orientation_error,
+                reason: f.reason,
+            }),
+        }
+    }
+
     /// Options of the redundancy-resolution flow from the scene.
     #[must_use]
     pub fn flow_options(&self) -> FlowOptions {
@@ -98,6 +137,21 @@ impl Setup {
             inertia_com: o.inertia_com,
         };
         self.chain.with_payload(&payload)
+    }
+}
+
+/// The way to the grasp: the pre-grasp posture and the descent's joint trajectory.
+#[derive(Clone, Debug)]
+pub struct Approach {
+    pub q_pregrasp: Vec<f64>,
+    pub descent: crate::kinematics::ik::JointTrajectory,
+}
+
+impl Approach {
+    /// The posture at the grasp: the end of the descent.
+    #[must_use]
+    pub fn q_grasp(&self) -> &[f64] {
+        self.descent.q.last().map_or(&self.q_pregrasp, |q| q)
     }
 }
 
@@ -249,46 +303,16 @@ pub fn evaluate_run(setup: &Setup, task: &Task, grasp: &Grasp) -> Result<RunResu
         result.status = RunStatus::Interrupted;
         return Ok(result);
     }
-    let iters = setup.scene.ik.max_iterations;
-    let pre = solve_pose(
-        chain,
-        &mut data,
-        setup.frame,
-        &(base_from_object0 * grasp.object_from_pregrasp),
-        &setup.q_start,
-        &setup.q_start,
-        iters,
-    );
-    if !pre.converged {
-        result.status = RunStatus::IkFailed {
-            phase: "pregrasp".into(),
-            waypoint: 0,
-            position_error: pre.position_error,
-            orientation_error: pre.orientation_error,
-            reason: format!("no solution within {iters} iterations"),
-        };
-        return Ok(result);
-    }
-    // Down to the grasp along a straight line, by the same redundancy flow as the task,
-    // so that the simulation, which executes this descent, starts the task from the same q.
-    let descent = setup.descent(grasp);
-    let opts = setup.flow_options();
-    let times = descent.times(task.sample_rate);
-    let q_grasp = match follow_path(chain, &mut data, setup.frame, &descent, &times, &pre.q, &setup.q_start, opts) {
-        Ok(t) => t.q.last().cloned().unwrap_or_else(|| pre.q.clone()),
-        Err(f) => {
-            result.q_pregrasp = Some(pre.q);
-            result.status = RunStatus::IkFailed {
-                phase: "descend".into(),
-                waypoint: f.waypoint,
-                position_error: f.position_error,
-                orientation_error: f.orientation_error,
-                reason: f.reason,
-            };
+    let approach = match setup.approach(grasp, task.sample_rate) {
+        Ok(a) => a,
+        Err(status) => {
+            result.status = status;
             return Ok(result);
         }
     };
-    result.q_pregrasp = Some(pre.q);
+    let q_grasp = approach.q_grasp().to_vec();
+    let opts = setup.flow_options();
+    result.q_pregrasp = Some(approach.q_pregrasp);
     result.q_grasp = Some(q_grasp.clone());
 
     let path = GraspPath { task, base_from_object0, object_from_grasp: grasp.object_from_grasp };

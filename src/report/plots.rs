@@ -332,6 +332,16 @@ pub struct ParetoPoint {
     pub supported: bool,
 }
 
+/// Finite range of cost `k` over the candidates.
+fn cost_range(points: &[ParetoPoint], k: usize) -> (f64, f64) {
+    let (lo, hi) = points
+        .iter()
+        .map(|p| p.cost[k])
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    finite_range(lo, hi)
+}
+
 const COST_NAMES: [&str; 3] = ["1 − H_TOV/max", "H_TME/max", "H_TEM/max"];
 
 /// The three 2D projections of the candidates' costs, the front highlighted
@@ -356,13 +366,7 @@ impl Drawable for Projections<'_> {
         let panels = root.split_evenly((1, 3));
         for (panel, (kx, ky)) in panels.iter().zip([(0usize, 1usize), (0, 2), (1, 2)]) {
             let range = |k: usize| {
-                let (lo, hi) = self
-                    .points
-                    .iter()
-                    .map(|p| p.cost[k])
-                    .filter(|x| x.is_finite())
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-                let (lo, hi) = finite_range(lo, hi);
+                let (lo, hi) = cost_range(self.points, k);
                 let pad = (hi - lo) * 0.08;
                 (lo - pad)..(hi + pad)
             };
@@ -416,17 +420,7 @@ impl Drawable for Parallel<'_> {
         root.fill(&WHITE).map_err(e)?;
         let root = root.titled(self.title, (FONT, 22)).map_err(e)?;
         // Each axis scaled to [0, 1] over the candidates.
-        let bounds: Vec<(f64, f64)> = (0..3)
-            .map(|k| {
-                let (lo, hi) = self
-                    .points
-                    .iter()
-                    .map(|p| p.cost[k])
-                    .filter(|x| x.is_finite())
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-                finite_range(lo, hi)
-            })
-            .collect();
+        let bounds: Vec<(f64, f64)> = (0..3).map(|k| cost_range(self.points, k)).collect();
         let mut chart = ChartBuilder::on(&root)
             .margin(20)
             .x_label_area_size(40)
