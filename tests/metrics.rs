@@ -27,9 +27,14 @@ proptest! {
         let j = frame_jacobian(&chain, &mut d, &q, frame, ReferenceFrame::LocalWorldAligned).clone();
         let a2 = tov_a2(&j, &u);
         let un = u.normalize();
-        let explicit = 1.0 / un.dot(&((&j * j.transpose()).try_inverse().unwrap() * un));
-        prop_assert!((a2 - tov_a2_svd(&j, &u)).abs() <= 1e-9 * a2, "svd");
-        prop_assert!((a2 - explicit).abs() <= 1e-9 * a2, "explicit");
+        let jjt = &j * j.transpose();
+        let explicit = 1.0 / un.dot(&(jjt.clone().try_inverse().unwrap() * un));
+        prop_assert!((a2 - tov_a2_svd(&j, &u)).abs() <= 1e-9 * a2, "svd: {a2:e} vs {:e}", tov_a2_svd(&j, &u));
+        // The explicit inverse of JJᵀ is itself only accurate to ~κ(JJᵀ)·ε (near the wrist
+        // singularity κ reaches 1e8): the comparison allows for the reference's own error.
+        let sv = jjt.symmetric_eigenvalues();
+        let kappa = sv.max() / sv.min();
+        prop_assert!((a2 - explicit).abs() <= (1e-9 + 1e-15 * kappa) * a2, "explicit: {a2:e} vs {explicit:e}, κ(JJᵀ) = {kappa:e}");
         // Basis invariance: LOCAL Jacobian with u rotated into the frame gives the same a².
         let jl = frame_jacobian(&chain, &mut d, &q, frame, ReferenceFrame::Local).clone();
         let r = postgrasp::kinematics::frame_placement(&chain, &mut d, &q, frame).rotation;

@@ -5,16 +5,21 @@
 //! uses LOCAL_WORLD_ALIGNED). Both quantities are invariant to the basis
 //! (LOCAL gives the same numbers with `u` rotated), not to the reference point.
 
-use nalgebra::{Cholesky, Matrix6, Matrix6xX, Vector6, SVD};
+use nalgebra::{Matrix6, Matrix6xX, Vector6, SVD};
 
 /// Squared radius of the velocity-manipulability ellipsoid `uᵀ(JJᵀ)⁻¹u = 1`
 /// along `u`: `a² = 1 / (uᵀ (J Jᵀ)⁻¹ u)` (Ghalamzan et al. 2016; the paper's
 /// TOV integrand, eq. ellips_task). `u` need not be normalised here; the
 /// result is for `u/|u|`.
 ///
-/// Near a singularity `a² → 0` along directions the arm cannot move in. When
-/// `J Jᵀ` is numerically singular (Cholesky fails), `a²` is computed from the
-/// SVD `J = U Σ Vᵀ` as `1 / Σ_k (U_kᵀ u)² / σ_k²`, and is exactly 0 when `u`
+/// Computed from the QR factorisation `Jᵀ = Q R` (R 6 x 6 upper triangular, so
+/// `J Jᵀ = Rᵀ R` and `uᵀ(JJᵀ)⁻¹u = |R⁻ᵀ u|²`): its accuracy degrades with the
+/// condition number of J, not of `J Jᵀ` (near Baxter's wrist singularity, κ(J) ≈ 2e4
+/// keeps a² to ~1e-12 relative where a Cholesky of `J Jᵀ` loses 1e-8).
+///
+/// Near a singularity `a² → 0` along directions the arm cannot move in. When R
+/// is numerically singular (or J has fewer than 6 columns), `a²` is computed from
+/// the SVD `J = U Σ Vᵀ` as `1 / Σ_k (U_kᵀ u)² / σ_k²`, and is exactly 0 when `u`
 /// has a component (above 1e-12 relative) along a direction with
 /// `σ_k ≤ 1e-12·σ_max`. Never NaN for finite input; 0 for `u = 0`.
 #[must_use]
@@ -24,11 +29,25 @@ pub fn tov_a2(jac: &Matrix6xX<f64>, u: &Vector6<f64>) -> f64 {
         return 0.0;
     }
     let u = u / norm;
-    let jjt: Matrix6<f64> = jac * jac.transpose();
-    if let Some(chol) = Cholesky::new(jjt) {
-        let d = u.dot(&chol.solve(&u));
-        if d.is_finite() && d > 0.0 {
-            return 1.0 / d;
+    if jac.ncols() >= 6 {
+        let r_dyn = jac.transpose().qr().r();
+        let r = Matrix6::from_fn(|i, k| r_dyn[(i, k)]);
+        let rmax = r.diagonal().amax();
+        if r.diagonal().iter().all(|x| x.abs() > 1e-12 * rmax) {
+            // Rᵀ y = u (forward substitution), then d = |y|².
+            let rt = r.transpose();
+            let mut y = Vector6::zeros();
+            for i in 0..6 {
+                let mut acc = u[i];
+                for k in 0..i {
+                    acc -= rt[(i, k)] * y[k];
+                }
+                y[i] = acc / rt[(i, i)];
+            }
+            let d = y.norm_squared();
+            if d.is_finite() && d > 0.0 {
+                return 1.0 / d;
+            }
         }
     }
     tov_a2_svd(jac, &u)
