@@ -28,7 +28,7 @@ proptest! {
         let a2 = tov_a2(&j, &u);
         let un = u.normalize();
         let jjt = &j * j.transpose();
-        let explicit = 1.0 / un.dot(&(jjt.clone().try_inverse().unwrap() * un));
+        let explicit = 1.0 / un.dot(&(jjt.try_inverse().unwrap() * un));
         prop_assert!((a2 - tov_a2_svd(&j, &u)).abs() <= 1e-9 * a2, "svd: {a2:e} vs {:e}", tov_a2_svd(&j, &u));
         // The explicit inverse of JJᵀ is itself only accurate to ~κ(JJᵀ)·ε (near the wrist
         // singularity κ reaches 1e8): the comparison allows for the reference's own error.
