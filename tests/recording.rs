@@ -177,11 +177,14 @@ fn corrupted_recording_is_rejected_and_files_are_deterministic() {
     let (.., b) = record(dir.path(), "b.mcap");
     let bytes = std::fs::read(&a).unwrap();
     assert_eq!(bytes, std::fs::read(&b).unwrap(), "same run, byte-identical recordings");
-    let mut bad = bytes.clone();
-    let k = bad.len() / 2;
-    bad[k] ^= 0x40;
-    let stream_ok = mcap::MessageStream::new(&bad).map(|s| s.collect::<Result<Vec<_>, _>>().is_ok()).unwrap_or(false);
-    assert!(!stream_ok, "a flipped byte in the middle of the file must be reported");
+    postgrasp::record::validate(&bytes).expect("the intact file is valid");
+    // One flipped byte anywhere (64 positions across the file, first and last included) is reported.
+    let n = bytes.len();
+    for k in (0..64).map(|i| i * (n - 1) / 63).chain([n / 2]) {
+        let mut bad = bytes.clone();
+        bad[k] ^= 0x40;
+        assert!(postgrasp::record::validate(&bad).is_err(), "a flipped byte at {k} of {n} was not reported");
+    }
 }
 
 /// The committed Foxglove layout parses and plots only topics and fields that recordings contain.
