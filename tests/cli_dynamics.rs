@@ -10,17 +10,6 @@ use assert_cmd::Command;
 use common::*;
 use serde_json::Value;
 
-fn nums(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .flat_map(|x| match x {
-            Value::Array(r) => r.iter().map(|y| y.as_f64().unwrap()).collect::<Vec<_>>(),
-            o => vec![o.as_f64().unwrap()],
-        })
-        .collect()
-}
-
 fn run(args: &[&str], input: &std::path::Path, output: &std::path::Path) -> std::process::Output {
     Command::cargo_bin("postgrasp")
         .unwrap()
@@ -42,7 +31,7 @@ fn dynamics_round_trip_matches_pinocchio() {
     let arm = &fixture["arms"]["left"];
     let joints: Vec<&str> = arm["joints"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();
     let p = &fixture["payload"];
-    let csv3 = |v: &Value| nums(v).iter().map(|x| format!("{x:e}")).collect::<Vec<_>>().join(",");
+    let csv3 = |v: &Value| json_f64s(v).iter().map(|x| format!("{x:e}")).collect::<Vec<_>>().join(",");
     let dir = tempfile::tempdir().unwrap();
     for (with_payload, gravity) in [(false, true), (true, true), (false, false), (true, false)] {
         let cases: Vec<&Value> = arm["cases"]
@@ -60,7 +49,7 @@ fn dynamics_round_trip_matches_pinocchio() {
         let mut text = header.join(",") + "\n";
         for (k, c) in cases.iter().enumerate() {
             let row: Vec<String> = std::iter::once(format!("case{k}"))
-                .chain(["q", "v", "a", "u"].iter().flat_map(|key| nums(&c[*key])).map(|x| format!("{x:e}")))
+                .chain(["q", "v", "a", "u"].iter().flat_map(|key| json_f64s(&c[*key])).map(|x| format!("{x:e}")))
                 .collect();
             text += &(row.join(",") + "\n");
         }
@@ -94,25 +83,25 @@ fn dynamics_round_trip_matches_pinocchio() {
             let get = |name: &str| -> f64 { row[col[name]].parse().unwrap() };
             assert_eq!(&row[0], row.get(0).unwrap(), "label passed through");
             let tau: Vec<f64> = joints.iter().map(|j| get(&format!("tau_{j}"))).collect();
-            assert!(rel_err(&tau, &nums(&c["tau"])) <= 1e-9, "tau");
+            assert!(rel_err(&tau, &json_f64s(&c["tau"])) <= 1e-9, "tau");
             let g: Vec<f64> = joints.iter().map(|j| get(&format!("g_{j}"))).collect();
-            assert!(rel_err(&g, &nums(&c["g"])) <= 1e-9, "g");
+            assert!(rel_err(&g, &json_f64s(&c["g"])) <= 1e-9, "g");
             let m: Vec<f64> =
                 (0..7).flat_map(|r| (0..7).map(move |cc| (r, cc))).map(|(r, cc)| get(&format!("M_{r}_{cc}"))).collect();
-            assert!(rel_err(&m, &nums(&c["M"])) <= 1e-9, "M");
+            assert!(rel_err(&m, &json_f64s(&c["M"])) <= 1e-9, "M");
             let jac: Vec<f64> =
                 (0..6).flat_map(|r| (0..7).map(move |cc| (r, cc))).map(|(r, cc)| get(&format!("J_{r}_{cc}"))).collect();
-            assert!(rel_err(&jac, &nums(&c["J"]["local_world_aligned"])) <= 1e-9, "J");
-            assert!(rel_err(&[get("x"), get("y"), get("z")], &nums(&c["position"])) <= 1e-9, "position");
+            assert!(rel_err(&jac, &json_f64s(&c["J"]["local_world_aligned"])) <= 1e-9, "J");
+            assert!(rel_err(&[get("x"), get("y"), get("z")], &json_f64s(&c["position"])) <= 1e-9, "position");
             // Quaternion: unit, w >= 0, and the same rotation as Pinocchio's matrix.
             let (qx, qy, qz, qw) = (get("qx"), get("qy"), get("qz"), get("qw"));
             assert!(qw >= 0.0 && ((qx * qx + qy * qy + qz * qz + qw * qw) - 1.0).abs() < 1e-12);
             let rot = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(qw, qx, qy, qz))
                 .to_rotation_matrix();
-            assert!(rel_err(rot.matrix().transpose().as_slice(), &nums(&c["rotation"])) <= 1e-9, "rotation");
+            assert!(rel_err(rot.matrix().transpose().as_slice(), &json_f64s(&c["rotation"])) <= 1e-9, "rotation");
             assert!(rel_err(&[get("tov_a2")], &[c["tov_a2"].as_f64().unwrap()]) <= 1e-9, "a²");
             assert!(rel_err(&[get("effective_mass")], &[c["effective_mass"].as_f64().unwrap()]) <= 1e-9, "m_e");
-            let effort: f64 = nums(&c["tau"]).iter().map(|t| t * t).sum();
+            let effort: f64 = json_f64s(&c["tau"]).iter().map(|t| t * t).sum();
             assert!(rel_err(&[get("effort")], &[effort]) <= 1e-9, "effort");
         }
     }

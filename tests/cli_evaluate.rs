@@ -2,14 +2,7 @@
 
 mod common;
 
-use assert_cmd::Command;
-use common::repo;
-
-fn bin() -> Command {
-    let mut c = Command::cargo_bin("postgrasp").unwrap();
-    c.current_dir(repo("."));
-    c
-}
+use common::bin;
 
 #[test]
 fn evaluate_writes_every_output() {

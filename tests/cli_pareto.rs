@@ -2,15 +2,8 @@
 
 mod common;
 
-use assert_cmd::Command;
-use common::repo;
+use common::bin;
 use serde_json::Value;
-
-fn bin() -> Command {
-    let mut c = Command::cargo_bin("postgrasp").unwrap();
-    c.current_dir(repo("."));
-    c
-}
 
 /// The paper's 10 grasps through `pareto` have the metrics `evaluate` reports, and the
 /// front and weighted-sum choice follow from the written costs (recomputed here by brute force).

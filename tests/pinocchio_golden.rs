@@ -16,23 +16,12 @@ use serde_json::Value;
 
 const TOL: f64 = 1e-9;
 
-fn f(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .flat_map(|x| match x {
-            Value::Array(row) => row.iter().map(|y| y.as_f64().unwrap()).collect::<Vec<_>>(),
-            other => vec![other.as_f64().unwrap()],
-        })
-        .collect()
-}
-
 fn check_tree(tree: &RobotTree, label: &str) {
     let fixture: Value =
         serde_json::from_str(&std::fs::read_to_string(repo("tests/fixtures/pinocchio_baxter.json")).unwrap()).unwrap();
     let p = &fixture["payload"];
-    let size = f(&p["size"]);
-    let (xyz, rpy) = (f(&p["xyz"]), f(&p["rpy"]));
+    let size = json_f64s(&p["size"]);
+    let (xyz, rpy) = (json_f64s(&p["xyz"]), json_f64s(&p["rpy"]));
     let mut checked = 0;
     for side in ["left", "right"] {
         let arm = &fixture["arms"][side];
@@ -48,34 +37,34 @@ fn check_tree(tree: &RobotTree, label: &str) {
             let chain: Chain = if c["payload"].as_bool().unwrap() { loaded.clone() } else { bare.clone() };
             let chain = if c["gravity"].as_bool().unwrap() { chain } else { chain.with_gravity(Vector3::zeros()) };
             let frame = chain.frame_id(frame_name).unwrap();
-            let (q, v, a, u) = (f(&c["q"]), f(&c["v"]), f(&c["a"]), f(&c["u"]));
+            let (q, v, a, u) = (json_f64s(&c["q"]), json_f64s(&c["v"]), json_f64s(&c["a"]), json_f64s(&c["u"]));
             let mut d = Data::new(&chain);
             let ctx = format!("{label} {side} payload={} gravity={}", c["payload"], c["gravity"]);
-            let e = rel_err(rnea(&chain, &mut d, &q, &v, &a).as_slice(), &f(&c["tau"]));
+            let e = rel_err(rnea(&chain, &mut d, &q, &v, &a).as_slice(), &json_f64s(&c["tau"]));
             assert!(e <= TOL, "{ctx}: rnea differs by {e:e}");
-            let e = rel_err(nonlinear_effects(&chain, &mut d, &q, &v).as_slice(), &f(&c["nle"]));
+            let e = rel_err(nonlinear_effects(&chain, &mut d, &q, &v).as_slice(), &json_f64s(&c["nle"]));
             assert!(e <= TOL, "{ctx}: nle differs by {e:e}");
-            let e = rel_err(gravity_torques(&chain, &mut d, &q).as_slice(), &f(&c["g"]));
+            let e = rel_err(gravity_torques(&chain, &mut d, &q).as_slice(), &json_f64s(&c["g"]));
             assert!(e <= TOL, "{ctx}: g differs by {e:e}");
             // nalgebra is column-major, the fixture row-major: compare transposes.
             let m = crba(&chain, &mut d, &q).transpose();
-            let e = rel_err(m.as_slice(), &f(&c["M"]));
+            let e = rel_err(m.as_slice(), &json_f64s(&c["M"]));
             assert!(e <= TOL, "{ctx}: M differs by {e:e}");
             let pose = frame_placement(&chain, &mut d, &q, frame);
-            assert!(rel_err(pose.translation.vector.as_slice(), &f(&c["position"])) <= TOL, "{ctx}: position");
+            assert!(rel_err(pose.translation.vector.as_slice(), &json_f64s(&c["position"])) <= TOL, "{ctx}: position");
             let rot: Matrix3<f64> = *pose.rotation.matrix();
-            assert!(rel_err(rot.transpose().as_slice(), &f(&c["rotation"])) <= TOL, "{ctx}: rotation");
+            assert!(rel_err(rot.transpose().as_slice(), &json_f64s(&c["rotation"])) <= TOL, "{ctx}: rotation");
             for (key, rf) in [
                 ("world", ReferenceFrame::World),
                 ("local", ReferenceFrame::Local),
                 ("local_world_aligned", ReferenceFrame::LocalWorldAligned),
             ] {
                 let j = frame_jacobian(&chain, &mut d, &q, frame, rf).transpose();
-                let e = rel_err(j.as_slice(), &f(&c["J"][key]));
+                let e = rel_err(j.as_slice(), &json_f64s(&c["J"][key]));
                 assert!(e <= TOL, "{ctx}: J {key} differs by {e:e}");
             }
             let li = op_space_inertia_inverse(&chain, &mut d, &q, frame);
-            let e = rel_err(li.transpose().as_slice(), &f(&c["lambda_inv"]));
+            let e = rel_err(li.transpose().as_slice(), &json_f64s(&c["lambda_inv"]));
             assert!(e <= TOL, "{ctx}: Λ⁻¹ differs by {e:e}");
             let u = Vector6::from_column_slice(&u);
             let jac = frame_jacobian(&chain, &mut d, &q, frame, ReferenceFrame::LocalWorldAligned).clone();

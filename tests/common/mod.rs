@@ -48,3 +48,22 @@ pub fn baxter_state() -> impl Strategy<Value = (Vec<f64>, Vec<f64>, Vec<f64>)> {
 pub fn vec3(v: &[f64]) -> Vector3<f64> {
     Vector3::new(v[0], v[1], v[2])
 }
+
+/// A JSON number, array of numbers, or array of rows, flattened row-major.
+pub fn json_f64s(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|x| match x {
+            serde_json::Value::Array(row) => row.iter().map(|y| y.as_f64().unwrap()).collect::<Vec<_>>(),
+            other => vec![other.as_f64().unwrap()],
+        })
+        .collect()
+}
+
+/// The real `postgrasp` binary, run from the repository root.
+pub fn bin() -> assert_cmd::Command {
+    let mut c = assert_cmd::Command::cargo_bin("postgrasp").unwrap();
+    c.current_dir(repo("."));
+    c
+}
