@@ -255,11 +255,17 @@ impl SpatialInertia {
         let h = r * self.first_moment;
         let m = self.mass;
         let diag = m * p.norm_squared() + 2.0 * p.dot(&h);
-        let mut i =
-            r * self.inertia_origin * r.transpose() - p * (p.transpose() * m) - h * p.transpose() - p * h.transpose();
-        i[(0, 0)] += diag;
-        i[(1, 1)] += diag;
-        i[(2, 2)] += diag;
+        // R I Rᵀ is symmetric: its upper triangle, then the parallel-axis terms, mirrored.
+        let ri = r * self.inertia_origin;
+        let mut i = Matrix3::zeros();
+        for a in 0..3 {
+            for b in a..3 {
+                let rot = ri[(a, 0)] * r[(b, 0)] + ri[(a, 1)] * r[(b, 1)] + ri[(a, 2)] * r[(b, 2)];
+                let x = rot - m * p[a] * p[b] - h[a] * p[b] - p[a] * h[b] + if a == b { diag } else { 0.0 };
+                i[(a, b)] = x;
+                i[(b, a)] = x;
+            }
+        }
         SpatialInertia { mass: m, first_moment: h + p * m, inertia_origin: i }
     }
 }

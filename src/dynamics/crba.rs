@@ -6,13 +6,15 @@ use nalgebra::DMatrix;
 use crate::kinematics::fk::update_placements;
 use crate::model::Chain;
 use crate::model::Data;
-use crate::spatial::force_to_parent;
+use crate::spatial::{motion_to_parent, Motion};
 
 /// The joint-space mass matrix `M(q)` (n x n, symmetric positive definite).
 ///
-/// Backward pass with composite inertias `I^c_i = I_i + Σ_children X I^c_child`;
-/// `F = I^c_i S_i`, `M_ii = S_iᵀ F`, then `F` is carried to each ancestor j to
-/// give `M_ij = M_ji = S_jᵀ F`. Equivalent to the columns `rnea(q, 0, e_i) − rnea(q, 0, 0)`.
+/// Composite inertias in the base frame (as Pinocchio does): every body's
+/// inertia and joint axis `S_i` are expressed in the base frame once, the
+/// backward pass adds each body's composite inertia to its parent's (no frame
+/// change), and `M_ij = M_ji = S_jᵀ (I^c_i S_i)` for i and each ancestor j.
+/// Equivalent to the columns `rnea(q, 0, e_i) − rnea(q, 0, 0)` (tested).
 pub fn crba<'d>(chain: &Chain, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64> {
     update_placements(chain, data, q);
     crba_after_fk(chain, data);
@@ -22,22 +24,29 @@ pub fn crba<'d>(chain: &Chain, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64
 pub(crate) fn crba_after_fk(chain: &Chain, data: &mut Data) {
     let n = chain.nv();
     for (i, body) in chain.bodies.iter().enumerate() {
-        data.composite[i] = body.inertia;
+        data.composite[i] = body.inertia.to_parent(&data.base_from_body[i]);
+        let x = &data.base_from_body[i];
+        data.axis_base[i] = if body.is_prismatic() {
+            motion_to_parent(x, &body.motion_subspace())
+        } else {
+            // A revolute axis through the body origin: ω = R a, v = p × ω at the base origin.
+            let w = x.rotation * body.axis;
+            Motion::new(x.translation.vector.cross(&w), w)
+        };
     }
+    let m = data.mass_matrix.as_mut_slice();
     for i in (0..n).rev() {
-        let s = chain.bodies[i].motion_subspace();
-        let mut f = data.composite[i].mul_motion(&s);
-        data.mass_matrix[(i, i)] = chain.bodies[i].project(&f);
-        let mut j = i;
-        while let Some(p) = chain.bodies[j].parent {
-            f = force_to_parent(&data.parent_from_body[j], &f);
-            j = p;
-            let mij = chain.bodies[j].project(&f);
-            data.mass_matrix[(i, j)] = mij;
-            data.mass_matrix[(j, i)] = mij;
+        let f = data.composite[i].mul_motion(&data.axis_base[i]);
+        let mut j = Some(i);
+        while let Some(k) = j {
+            let mij = data.axis_base[k].dot(&f);
+            // Column-major: (i, k) and (k, i).
+            m[i + k * n] = mij;
+            m[k + i * n] = mij;
+            j = chain.bodies[k].parent;
         }
         if let Some(p) = chain.bodies[i].parent {
-            let c = data.composite[i].to_parent(&data.parent_from_body[i]);
+            let c = data.composite[i];
             data.composite[p] += c;
         }
     }

@@ -20,6 +20,8 @@ pub struct Data {
     pub(crate) a: Vec<Motion>,
     pub(crate) f: Vec<Force>,
     pub(crate) composite: Vec<SpatialInertia>,
+    /// Per body: its joint's motion subspace in the base frame (CRBA).
+    pub(crate) axis_base: Vec<Motion>,
     /// Output of `rnea` and friends (n).
     pub tau: DVector<f64>,
     /// Output of `crba` (n x n, both triangles filled).
@@ -44,6 +46,7 @@ impl Data {
             a: vec![Motion::ZERO; n],
             f: vec![Force::default(); n],
             composite: vec![SpatialInertia::ZERO; n],
+            axis_base: vec![Motion::ZERO; n],
             tau: DVector::zeros(n),
             mass_matrix: DMatrix::zeros(n, n),
             jacobian: Matrix6xX::zeros(n),
