@@ -56,18 +56,31 @@ pub struct IkSolution {
     pub orientation_error: f64,
 }
 
-/// `JJᵀ` (6 x 6, on the stack) as a sum of column outer products.
+/// `JJᵀ` (6 x 6, on the stack) as a sum of column outer products, one
+/// triangle computed and mirrored (`j_r j_s = j_s j_r` exactly, so the result is
+/// the full product's to the last bit).
 fn jjt(j: &Matrix6xX<f64>) -> Matrix6<f64> {
     let mut a = Matrix6::zeros();
     for c in j.column_iter() {
-        let c: Vector6<f64> = c.into_owned();
-        a += c * c.transpose();
+        for s in 0..6 {
+            for r in s..6 {
+                a[(r, s)] += c[r] * c[s];
+            }
+        }
+    }
+    for s in 0..6 {
+        for r in s + 1..6 {
+            a[(s, r)] = a[(r, s)];
+        }
     }
     a
 }
 
+/// nalgebra's 6 x 6 Cholesky factor, on the stack.
+type Chol6 = Cholesky<f64, nalgebra::U6>;
+
 /// Cholesky factor of `JJᵀ`; `None` if it is singular.
-fn jjt_cholesky(j: &Matrix6xX<f64>) -> Option<Cholesky<f64, nalgebra::U6>> {
+fn jjt_cholesky(j: &Matrix6xX<f64>) -> Option<Chol6> {
     Cholesky::new(jjt(j))
 }
 
@@ -88,7 +101,7 @@ fn j_mul(j: &Matrix6xX<f64>, x: &[f64]) -> Vector6<f64> {
 }
 
 /// The minimum-norm solution `dq = J⁺ r = Jᵀ(JJᵀ)⁻¹ r` added to `q`.
-fn add_pinv_times(j: &Matrix6xX<f64>, chol: &Cholesky<f64, nalgebra::U6>, r: &Vector6<f64>, q: &mut [f64]) {
+fn add_pinv_times(j: &Matrix6xX<f64>, chol: &Chol6, r: &Vector6<f64>, q: &mut [f64]) {
     let y = chol.solve(r);
     for (x, c) in q.iter_mut().zip(j.column_iter()) {
         *x += c.dot(&y);
@@ -422,32 +435,43 @@ impl<T: PathTarget> Flow<'_, T> {
     }
 
     /// `q̇ = z + J⁺(ẋ_d + K e − J z)` of the flow at (q, t), with error feedback, into `out`.
-    fn rate(&self, data: &mut Data, q: &[f64], t: f64, out: &mut [f64]) -> Option<()> {
+    fn rate(&self, data: &mut Data, q: &[f64], t: f64, target: &PathPoint, out: &mut [f64]) -> Option<()> {
         update_placements(self.chain, data, q);
-        let PathPoint { pose, twist, .. } = self.path.target(t);
-        let e = pose_error(&placement_after_fk(self.chain, data, self.frame), &pose);
         jacobian_after_fk(self.chain, data, self.frame, ReferenceFrame::LocalWorldAligned);
         let chol = jjt_cholesky(&data.jacobian)?;
-        self.z(q, t, out);
-        let r = twist + e * self.opts.error_gain - j_mul(&data.jacobian, out);
-        add_pinv_times(&data.jacobian, &chol, &r, out);
+        self.rate_after(data, &chol, q, t, target, out);
         Some(())
+    }
+
+    /// [`Self::rate`] with the placements, `J` and the factor of `JJᵀ` already at `q`.
+    fn rate_after(&self, data: &Data, chol: &Chol6, q: &[f64], t: f64, target: &PathPoint, out: &mut [f64]) {
+        let e = pose_error(&placement_after_fk(self.chain, data, self.frame), &target.pose);
+        self.z(q, t, out);
+        let r = target.twist + e * self.opts.error_gain - j_mul(&data.jacobian, out);
+        add_pinv_times(&data.jacobian, chol, &r, out);
     }
 
     /// Exact `v` and `a` of the flow (no feedback) at q, t:
     /// `v = z + J⁺(ẋ − J z)`; with `y = (JJᵀ)⁻¹(ẋ − J z)` and `c = ż + J̇ᵀ y`,
     /// `a = c + J⁺(ẍ − J̇ v − J c)` (the time derivative of v, J̇ analytic).
+    ///
+    /// `fk_current`: the placements in `data` are already at `q`. Returns the
+    /// factor of `JJᵀ` at `q` (with `data.jacobian` left at `q`).
+    #[allow(clippy::too_many_arguments)]
     fn velocity_acceleration(
         &self,
         data: &mut Data,
         w: &mut Work,
         q: &[f64],
-        t: f64,
+        (t, target): (f64, &PathPoint),
+        fk_current: bool,
         v: &mut [f64],
         a: &mut [f64],
-    ) -> Option<()> {
-        let PathPoint { twist, accel, .. } = self.path.target(t);
-        update_placements(self.chain, data, q);
+    ) -> Option<Chol6> {
+        let PathPoint { twist, accel, .. } = *target;
+        if !fk_current {
+            update_placements(self.chain, data, q);
+        }
         jacobian_after_fk(self.chain, data, self.frame, ReferenceFrame::LocalWorldAligned);
         let j = &data.jacobian;
         let chol = jjt_cholesky(j)?;
@@ -468,16 +492,19 @@ impl<T: PathTarget> Flow<'_, T> {
         let r = accel - j_mul(&w.jdot, v) - j_mul(j, &w.c);
         a.copy_from_slice(&w.c);
         add_pinv_times(j, &chol, &r, a);
-        Some(())
+        Some(chol)
     }
 
-    /// Newton corrections `q += J⁺ e` (minimum norm, no null-space motion) towards the target at t.
-    fn correct(&self, data: &mut Data, q: &mut [f64], t: f64) -> (f64, f64) {
-        let pose = self.path.target(t).pose;
+    /// Newton corrections `q += J⁺ e` (minimum norm, no null-space motion) towards
+    /// `pose`. Returns the error norms and whether the placements in `data` are
+    /// at the final `q` (no correction after the last kinematics pass).
+    fn correct(&self, data: &mut Data, q: &mut [f64], pose: &Pose) -> ((f64, f64), bool) {
         let mut best = (f64::INFINITY, f64::INFINITY);
+        let mut fk_current = false;
         for _ in 0..20 {
             update_placements(self.chain, data, q);
-            let e = pose_error(&placement_after_fk(self.chain, data, self.frame), &pose);
+            fk_current = true;
+            let e = pose_error(&placement_after_fk(self.chain, data, self.frame), pose);
             best = error_norms(&e);
             if best.0 <= TARGET && best.1 <= TARGET {
                 break;
@@ -485,8 +512,9 @@ impl<T: PathTarget> Flow<'_, T> {
             jacobian_after_fk(self.chain, data, self.frame, ReferenceFrame::LocalWorldAligned);
             let Some(chol) = jjt_cholesky(&data.jacobian) else { break };
             add_pinv_times(&data.jacobian, &chol, &e, q);
+            fk_current = false;
         }
-        best
+        (best, fk_current)
     }
 }
 
@@ -537,6 +565,9 @@ pub fn follow_path<T: PathTarget>(
             interrupted: false,
         })
     };
+    // The first RK4 stage of an interval is the rate at the previous waypoint,
+    // where the placements, J and JJᵀ's factor were just computed: it is taken there.
+    let mut k1_ready = false;
     for (k, &t) in times.iter().enumerate() {
         if opts.stop.is_some_and(|stop| stop()) {
             return Err(PathFailure {
@@ -554,14 +585,25 @@ pub fn follow_path<T: PathTarget>(
                     let h = (t - t0) / opts.substeps as f64;
                     for sub in 0..opts.substeps {
                         let ts = t0 + h * sub as f64;
+                        let mut target = (f64::NAN, None::<PathPoint>);
                         for (stage, (dt, from)) in
                             [(0.0, 0.0), (h / 2.0, h / 2.0), (h / 2.0, h / 2.0), (h, h)].into_iter().enumerate()
                         {
+                            if stage == 0 && sub == 0 && k1_ready {
+                                continue;
+                            }
                             let (done, rest) = k_rk.split_at_mut(stage);
                             for (i, s) in qs.iter_mut().enumerate() {
                                 *s = q[i] + if stage == 0 { 0.0 } else { from * done[stage - 1][i] };
                             }
-                            if flow.rate(data, &qs, ts + dt, &mut rest[0]).is_none() {
+                            // Stages 2 and 3 share a time: one path evaluation.
+                            let time = ts + dt;
+                            let point = match target {
+                                (t_prev, Some(p)) if t_prev == time => p,
+                                _ => flow.path.target(time),
+                            };
+                            target = (time, Some(point));
+                            if flow.rate(data, &qs, time, &point, &mut rest[0]).is_none() {
                                 return fail(k, (f64::NAN, f64::NAN), "singular Jacobian");
                             }
                         }
@@ -581,12 +623,21 @@ pub fn follow_path<T: PathTarget>(
                 }
             }
         }
-        let r = flow.correct(data, &mut q, t);
+        let point = flow.path.target(t);
+        let (r, fk_current) = flow.correct(data, &mut q, &point.pose);
         if !(r.0 <= TOL_POSITION && r.1 <= TOL_ORIENTATION) || q.iter().any(|x| !x.is_finite()) {
             return fail(k, r, "did not converge");
         }
-        if flow.velocity_acceleration(data, &mut w, &q, t, &mut v, &mut a).is_none() {
+        let Some(chol) = flow.velocity_acceleration(data, &mut w, &q, (t, &point), fk_current, &mut v, &mut a) else {
             return fail(k, r, "singular Jacobian");
+        };
+        k1_ready = opts.integrator == Integrator::Rk4 && k + 1 < times.len();
+        if k1_ready {
+            // qs = q + 0 · k, as the stage would form it.
+            for (s, x) in qs.iter_mut().zip(&q) {
+                *s = x + 0.0;
+            }
+            flow.rate_after(data, &chol, &qs, t, &point, &mut k_rk[0]);
         }
         out.q.extend_from_slice(&q);
         out.v.extend_from_slice(&v);
