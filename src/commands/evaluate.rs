@@ -4,6 +4,8 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use rayon::prelude::*;
+
 use crate::commands::{progress_bar, write_figure};
 use crate::error::Interrupted;
 use crate::export::{csv, json, markdown, plots, prepare_out_dir, write_atomic, write_bytes};
@@ -84,7 +86,8 @@ pub(crate) fn write_evaluation(
     let report = out.join("report");
     write_bytes(&report.join("summary.json"), json::to_pretty(&json::run_summary(inputs, outcomes, norm))?.as_bytes())?;
     write_atomic(&report.join("summary.csv"), |w| csv::run_summary(w, outcomes, &joints))?;
-    for o in outcomes {
+    // Each task's figures are independent files: drawn in parallel.
+    outcomes.par_iter().try_for_each(|o| -> anyhow::Result<()> {
         let name = &o.task.name;
         let numbers: Vec<usize> = o.runs.iter().map(|r| r.grasp).collect();
         let rows: Vec<Vec<f64>> =
@@ -136,6 +139,6 @@ pub(crate) fn write_evaluation(
             let fig = fig.map_err(|e| anyhow::anyhow!("drawing {stem}: {e}"))?;
             write_figure(&report, &stem, &fig)?;
         }
-    }
-    Ok(())
+        Ok(())
+    })
 }

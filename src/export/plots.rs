@@ -43,7 +43,7 @@ fn render(fig: &impl Drawable) -> Result<Figure, String> {
         let mut enc = png::Encoder::new(&mut png, size.0, size.1);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        enc.set_compression(png::Compression::Best);
+        enc.set_compression(png::Compression::Default);
         let mut w = enc.write_header().map_err(|e| e.to_string())?;
         w.write_image_data(&buf).map_err(|e| e.to_string())?;
     }
