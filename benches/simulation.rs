@@ -1,6 +1,7 @@
-//! Simulation cost. Reference (issue 4, same machine class): MuJoCo 4.0's C loop
-//! about 3.0 µs per step for the same arm and box with computed torque in the loop
-//! (MuJoCo from Python 14 µs, PyBullet 37 µs).
+//! Simulation cost. The peer, MuJoCo's C loop with the same computed-torque
+//! control on the same arm and box, is measured beside the step benchmark by
+//! `tools/peer_bench/run.sh` (one core, one run; ratios in docs/benchmarks.md);
+//! `tools/peer_bench/profile_step.sh` shows where the step's time goes.
 //!
 //! The friction grasp's cost per step against the fixed grasp: the two
 //! `run_task1_g5_*` benchmarks (same run, 12 301 steps each) less
