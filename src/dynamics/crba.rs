@@ -6,7 +6,7 @@ use nalgebra::DMatrix;
 use crate::kinematics::fk::update_placements;
 use crate::model::Chain;
 use crate::model::Data;
-use crate::spatial::{motion_to_parent, Motion};
+use crate::spatial::motion_to_parent;
 
 /// The joint-space mass matrix `M(q)` (n x n, symmetric positive definite).
 ///
@@ -24,15 +24,9 @@ pub fn crba<'d>(chain: &Chain, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64
 pub(crate) fn crba_after_fk(chain: &Chain, data: &mut Data) {
     let n = chain.nv();
     for (i, body) in chain.bodies.iter().enumerate() {
-        data.composite[i] = body.inertia.to_parent(&data.base_from_body[i]);
         let x = &data.base_from_body[i];
-        data.axis_base[i] = if body.is_prismatic() {
-            motion_to_parent(x, &body.motion_subspace())
-        } else {
-            // A revolute axis through the body origin: ω = R a, v = p × ω at the base origin.
-            let w = x.rotation * body.axis;
-            Motion::new(x.translation.vector.cross(&w), w)
-        };
+        data.composite[i] = body.inertia.to_parent(x);
+        data.axis_base[i] = motion_to_parent(x, &body.motion_subspace());
     }
     let m = data.mass_matrix.as_mut_slice();
     for i in (0..n).rev() {

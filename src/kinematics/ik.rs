@@ -417,6 +417,14 @@ struct Work {
     c: Vec<f64>,
 }
 
+/// Where the flow is evaluated: posture, time and the path's target there.
+#[derive(Clone, Copy)]
+struct At<'a> {
+    q: &'a [f64],
+    t: f64,
+    target: &'a PathPoint,
+}
+
 struct Flow<'a, T: PathTarget> {
     chain: &'a Chain,
     frame: usize,
@@ -435,19 +443,19 @@ impl<T: PathTarget> Flow<'_, T> {
     }
 
     /// `q̇ = z + J⁺(ẋ_d + K e − J z)` of the flow at (q, t), with error feedback, into `out`.
-    fn rate(&self, data: &mut Data, q: &[f64], t: f64, target: &PathPoint, out: &mut [f64]) -> Option<()> {
-        update_placements(self.chain, data, q);
+    fn rate(&self, data: &mut Data, at: At, out: &mut [f64]) -> Option<()> {
+        update_placements(self.chain, data, at.q);
         jacobian_after_fk(self.chain, data, self.frame, ReferenceFrame::LocalWorldAligned);
         let chol = jjt_cholesky(&data.jacobian)?;
-        self.rate_after(data, &chol, q, t, target, out);
+        self.rate_after(data, &chol, at, out);
         Some(())
     }
 
-    /// [`Self::rate`] with the placements, `J` and the factor of `JJᵀ` already at `q`.
-    fn rate_after(&self, data: &Data, chol: &Chol6, q: &[f64], t: f64, target: &PathPoint, out: &mut [f64]) {
-        let e = pose_error(&placement_after_fk(self.chain, data, self.frame), &target.pose);
-        self.z(q, t, out);
-        let r = target.twist + e * self.opts.error_gain - j_mul(&data.jacobian, out);
+    /// [`Self::rate`] with the placements, `J` and the factor of `JJᵀ` already at `at.q`.
+    fn rate_after(&self, data: &Data, chol: &Chol6, at: At, out: &mut [f64]) {
+        let e = pose_error(&placement_after_fk(self.chain, data, self.frame), &at.target.pose);
+        self.z(at.q, at.t, out);
+        let r = at.target.twist + e * self.opts.error_gain - j_mul(&data.jacobian, out);
         add_pinv_times(&data.jacobian, chol, &r, out);
     }
 
@@ -455,19 +463,18 @@ impl<T: PathTarget> Flow<'_, T> {
     /// `v = z + J⁺(ẋ − J z)`; with `y = (JJᵀ)⁻¹(ẋ − J z)` and `c = ż + J̇ᵀ y`,
     /// `a = c + J⁺(ẍ − J̇ v − J c)` (the time derivative of v, J̇ analytic).
     ///
-    /// `fk_current`: the placements in `data` are already at `q`. Returns the
-    /// factor of `JJᵀ` at `q` (with `data.jacobian` left at `q`).
-    #[allow(clippy::too_many_arguments)]
+    /// `fk_current`: the placements in `data` are already at `at.q`. Returns the
+    /// factor of `JJᵀ` there (with `data.jacobian` left there too).
     fn velocity_acceleration(
         &self,
         data: &mut Data,
         w: &mut Work,
-        q: &[f64],
-        (t, target): (f64, &PathPoint),
+        at: At,
         fk_current: bool,
         v: &mut [f64],
         a: &mut [f64],
     ) -> Option<Chol6> {
+        let At { q, t, target } = at;
         let PathPoint { twist, accel, .. } = *target;
         if !fk_current {
             update_placements(self.chain, data, q);
@@ -585,7 +592,7 @@ pub fn follow_path<T: PathTarget>(
                     let h = (t - t0) / opts.substeps as f64;
                     for sub in 0..opts.substeps {
                         let ts = t0 + h * sub as f64;
-                        let mut target = (f64::NAN, None::<PathPoint>);
+                        let mut last: Option<(f64, PathPoint)> = None;
                         for (stage, (dt, from)) in
                             [(0.0, 0.0), (h / 2.0, h / 2.0), (h / 2.0, h / 2.0), (h, h)].into_iter().enumerate()
                         {
@@ -598,12 +605,12 @@ pub fn follow_path<T: PathTarget>(
                             }
                             // Stages 2 and 3 share a time: one path evaluation.
                             let time = ts + dt;
-                            let point = match target {
-                                (t_prev, Some(p)) if t_prev == time => p,
+                            let point = match last {
+                                Some((t_prev, p)) if t_prev == time => p,
                                 _ => flow.path.target(time),
                             };
-                            target = (time, Some(point));
-                            if flow.rate(data, &qs, time, &point, &mut rest[0]).is_none() {
+                            last = Some((time, point));
+                            if flow.rate(data, At { q: &qs, t: time, target: &point }, &mut rest[0]).is_none() {
                                 return fail(k, (f64::NAN, f64::NAN), "singular Jacobian");
                             }
                         }
@@ -628,7 +635,8 @@ pub fn follow_path<T: PathTarget>(
         if !(r.0 <= TOL_POSITION && r.1 <= TOL_ORIENTATION) || q.iter().any(|x| !x.is_finite()) {
             return fail(k, r, "did not converge");
         }
-        let Some(chol) = flow.velocity_acceleration(data, &mut w, &q, (t, &point), fk_current, &mut v, &mut a) else {
+        let at = At { q: &q, t, target: &point };
+        let Some(chol) = flow.velocity_acceleration(data, &mut w, at, fk_current, &mut v, &mut a) else {
             return fail(k, r, "singular Jacobian");
         };
         k1_ready = opts.integrator == Integrator::Rk4 && k + 1 < times.len();
@@ -637,7 +645,7 @@ pub fn follow_path<T: PathTarget>(
             for (s, x) in qs.iter_mut().zip(&q) {
                 *s = x + 0.0;
             }
-            flow.rate_after(data, &chol, &qs, t, &point, &mut k_rk[0]);
+            flow.rate_after(data, &chol, At { q: &qs, t, target: &point }, &mut k_rk[0]);
         }
         out.q.extend_from_slice(&q);
         out.v.extend_from_slice(&v);
