@@ -14,7 +14,7 @@
 use nalgebra::Vector3;
 use rapier3d_f64::prelude::*;
 
-use crate::engine::convert::{mat_to_glam, pose_from_glam, pose_to_glam, vec_to_glam};
+use crate::engine::convert::{mat_to_glam, pose_from_glam, pose_to_glam, vec_from_glam, vec_to_glam};
 use crate::model::Chain;
 use crate::spatial::{Pose, SpatialInertia};
 
@@ -75,8 +75,21 @@ pub struct SimWorld {
     pub(crate) finger_coms: Vec<Vector3<f64>>,
     /// The arm body carrying the fingers.
     pub(crate) finger_parent: Option<usize>,
-    grasp: Option<MultibodyJointHandle>,
+    held: Option<Held>,
+    /// Each arm body's own mass properties, and the object's (body frames).
+    own_mprops: Vec<MassProperties>,
+    object_mprops: MassProperties,
     pub(crate) nv: usize,
+}
+
+/// The object while it is held: its mass is the holding body's (one rigid body,
+/// no multibody link of its own), its rapier body is disabled and follows the hand.
+#[derive(Clone, Copy, Debug)]
+struct Held {
+    /// The arm body holding it.
+    body: usize,
+    /// Its pose in that body's frame.
+    body_from_object: Pose,
 }
 
 fn mass_properties(i: &SpatialInertia) -> MassProperties {
@@ -93,11 +106,9 @@ impl SimWorld {
         world.integration_parameters.num_solver_iterations = opts.solver_iterations;
         let base = world.insert_body(RigidBodyBuilder::fixed().build());
         let mut arm = Vec::with_capacity(chain.nv());
+        let own_mprops: Vec<MassProperties> = chain.bodies.iter().map(|b| mass_properties(&b.inertia)).collect();
         for (i, b) in chain.bodies.iter().enumerate() {
-            let rb = RigidBodyBuilder::dynamic()
-                .additional_mass_properties(mass_properties(&b.inertia))
-                .can_sleep(false)
-                .build();
+            let rb = RigidBodyBuilder::dynamic().additional_mass_properties(own_mprops[i]).can_sleep(false).build();
             let h = world.insert_body(rb);
             let parent = b.parent.map_or(base, |p| arm[p]);
             // Revolute joints turn about, prismatic joints slide along, the joint frames'
@@ -129,7 +140,9 @@ impl SimWorld {
             finger_axes: Vec::new(),
             finger_coms: Vec::new(),
             finger_parent: None,
-            grasp: None,
+            held: None,
+            own_mprops,
+            object_mprops: MassProperties::default(),
             nv: chain.nv(),
         };
         // Set q0 link by link (the multibody's dof indices exist only after its first step).
@@ -160,13 +173,11 @@ impl SimWorld {
                 .solver_groups(groups(crate::engine::fingers::TABLE))
                 .build();
             sim.world.colliders.insert(table);
+            sim.object_mprops =
+                MassProperties::with_inertia_matrix(Vector::ZERO, p.object_mass, mat_to_glam(&p.object_inertia_com));
             let rb = RigidBodyBuilder::dynamic()
                 .pose(pose_to_glam(&p.base_from_object))
-                .additional_mass_properties(MassProperties::with_inertia_matrix(
-                    Vector::ZERO,
-                    p.object_mass,
-                    mat_to_glam(&p.object_inertia_com),
-                ))
+                .additional_mass_properties(sim.object_mprops)
                 .can_sleep(false)
                 .build();
             let h = sim.world.bodies.insert(rb);
@@ -235,13 +246,16 @@ impl SimWorld {
     /// Advance by one time step.
     pub fn step(&mut self) {
         self.world.step();
-        // The damping vector is rebuilt when the multibody's topology changes (first step, attach, release).
+        // rapier rebuilds the damping vector whenever the multibody's topology changes (its first step).
         self.zero_damping();
     }
 
     /// Pose of the object in the base frame.
     #[must_use]
     pub fn object_pose(&self) -> Option<Pose> {
+        if let Some(held) = &self.held {
+            return self.body_pose(held.body).map(|p| p * held.body_from_object);
+        }
         self.object.and_then(|h| self.world.bodies.get(h)).map(|rb| pose_from_glam(rb.position()))
     }
 
@@ -251,44 +265,56 @@ impl SimWorld {
         self.world.bodies.get(self.arm[i]).map(|rb| pose_from_glam(rb.position()))
     }
 
-    fn set_object_contacts(&mut self, on: bool) {
-        if let Some(c) = self.object_collider.and_then(|h| self.world.colliders.get_mut(h)) {
-            let groups = if on { InteractionGroups::all() } else { InteractionGroups::none() };
-            c.set_collision_groups(groups);
-            c.set_solver_groups(groups);
-        }
-    }
-
-    /// Fix the object to arm body `body` where it is now and switch its contacts
-    /// off while held (the held object's contact with the table is in no model: the
-    /// plan sets it down where it was picked up, up to the contact solver's
-    /// penetration). Returns the object pose in that body's frame.
+    /// Fix the object to arm body `body` where it is now. While held, the object's
+    /// mass properties are added to that body's (a rigid attachment is one rigid
+    /// body: this spares the multibody a link, whose mass-matrix and kinematics
+    /// terms are most of a step's cost), and its own body is disabled, so it has no
+    /// contacts (the held object's contact with the table is in no model: the plan
+    /// sets it down where it was picked up, up to the contact solver's penetration).
+    /// Returns the object pose in that body's frame.
     pub fn attach_object(&mut self, body: usize) -> Option<Pose> {
+        if self.held.is_some() {
+            return None;
+        }
         let obj = self.object?;
         let body_pose = self.body_pose(body)?;
         let obj_pose = self.object_pose()?;
         let body_from_object = body_pose.inverse() * obj_pose;
-        let joint = FixedJointBuilder::new()
-            .local_frame1(pose_to_glam(&body_from_object))
-            .local_frame2(rapier3d_f64::math::Pose::IDENTITY)
-            .build();
-        self.grasp = self.world.multibody_joints.insert(self.arm[body], obj, joint, true);
-        self.zero_damping();
-        self.set_object_contacts(false);
-        self.grasp.map(|_| body_from_object)
+        let joined = self.own_mprops[body] + self.object_mprops.transform_by(&pose_to_glam(&body_from_object));
+        self.world.bodies.get_mut(self.arm[body])?.set_additional_mass_properties(joined, true);
+        self.coms[body] = vec_from_glam(joined.local_com);
+        if let Some(o) = self.world.bodies.get_mut(obj) {
+            o.set_enabled(false);
+        }
+        self.held = Some(Held { body, body_from_object });
+        Some(body_from_object)
     }
 
-    /// Release the object (it becomes a free body again, with the velocity it has).
+    /// Release the object: it becomes a free body again where the hand holds it,
+    /// moving with the hand's velocity at that point, and the holding body gets
+    /// its own mass back.
     pub fn release_object(&mut self) {
-        if let Some(h) = self.grasp.take() {
-            self.world.multibody_joints.remove(h, true);
+        let Some(held) = self.held else { return };
+        let pose = self.object_pose().map(|p| pose_to_glam(&p));
+        self.held = None;
+        let own = self.own_mprops[held.body];
+        self.coms[held.body] = vec_from_glam(own.local_com);
+        let object_com = self.object_mprops.local_com;
+        let Some(rb) = self.world.bodies.get_mut(self.arm[held.body]) else { return };
+        // The velocities of the one rigid body hand + object (its CoM is still the joint one).
+        let (linvel, angvel) = (pose.map_or(Vector::ZERO, |p| rb.velocity_at_point(p * object_com)), rb.angvel());
+        rb.set_additional_mass_properties(own, true);
+        if let (Some(obj), Some(pose)) = (self.object.and_then(|h| self.world.bodies.get_mut(h)), pose) {
+            obj.set_position(pose, true);
+            obj.set_linvel(linvel, true);
+            obj.set_angvel(angvel, true);
+            obj.set_enabled(true);
         }
-        self.set_object_contacts(true);
     }
 
     #[must_use]
     /// Whether the object is held.
     pub fn attached(&self) -> bool {
-        self.grasp.is_some()
+        self.held.is_some()
     }
 }

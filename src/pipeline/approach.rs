@@ -45,9 +45,9 @@ impl Setup {
     }
 
     /// IK from the start posture to the pre-grasp, then the straight descent to the
-    /// grasp by the redundancy flow sampled at `rate` (per second). The analytic
-    /// pipeline and the simulation both start the task from its end.
-    pub fn approach(&self, grasp: &Grasp, rate: f64) -> Result<Approach, PlanFailure> {
+    /// grasp by the redundancy flow `flow` sampled at `rate` (per second). The
+    /// analytic pipeline and the simulation both start the task from its end.
+    pub fn approach(&self, grasp: &Grasp, rate: f64, flow: FlowOptions) -> Result<Approach, PlanFailure> {
         let mut data = Data::new(&self.chain);
         let ik = &self.scene.ik;
         let target = self.scene.object.base_from_object * grasp.object_from_pregrasp;
@@ -68,8 +68,8 @@ impl Setup {
         let line = self.descent(grasp);
         let times = line.times(rate);
         let problem = PathProblem { frame: self.frame, path: &line, times: &times, q0: &pre.q, q_rest: &self.q_start };
-        let descent = follow_path(&self.chain, &mut data, &problem, self.flow_options())
-            .map_err(|f| PlanFailure::on_path("descend", f))?;
+        let descent =
+            follow_path(&self.chain, &mut data, &problem, flow).map_err(|f| PlanFailure::on_path("descend", f))?;
         Ok(Approach { q_pregrasp: pre.q, descent })
     }
 }

@@ -171,7 +171,7 @@ pub fn evaluate_run_with(setup: &Setup, task: &Task, grasp: &Grasp, detail: Deta
         result.status = RunStatus::Interrupted;
         return Ok(result);
     }
-    let approach = match setup.approach(grasp, task.sample_rate) {
+    let approach = match setup.approach(grasp, task.sample_rate, setup.flow_options()) {
         Ok(a) => a,
         Err(f) => {
             result.status = f.into();

@@ -2,10 +2,13 @@
 //! start -> pre-grasp (minimum jerk in joint space) -> straight descent -> hold
 //! (grasp) -> the task -> hold (release) -> straight retreat along the approach
 //! axis. The descent, task and retreat come from the same redundancy-resolution
-//! flow as the analytic pipeline, sampled at the control rate.
+//! flow as the analytic pipeline, sampled at the control rate. The flow's
+//! substeps there are as many as keep each substep no longer than the analytic
+//! plan's (one at 1 kHz against the paper tasks' 2 per 20 ms): the control rate's
+//! waypoints are already closer together than the plan's substeps.
 
 use crate::kinematics::frame_placement;
-use crate::kinematics::ik::{follow_path, JointTrajectory, PathProblem};
+use crate::kinematics::ik::{follow_path, FlowOptions, JointTrajectory, PathProblem};
 use crate::model::Data;
 use crate::pipeline::{PlanFailure, Setup};
 use crate::planning::{sample_times, Grasp, GraspPath, LinePath, Task, TimeLaw};
@@ -52,19 +55,27 @@ fn push_hold(steps: &mut Vec<Reference>, phase: usize, q: &[f64], count: usize) 
     }
 }
 
+/// The flow at the control rate: `plan.substeps` per `1/plan_rate` s becomes
+/// the fewest substeps per `dt` that are no longer (at least 1, at most the plan's).
+fn reference_flow(plan: FlowOptions, plan_rate: f64, dt: f64) -> FlowOptions {
+    let needed = (plan.substeps as f64 * plan_rate * dt).ceil();
+    let substeps = if needed.is_finite() { (needed as usize).clamp(1, plan.substeps.max(1)) } else { plan.substeps };
+    FlowOptions { substeps, ..plan }
+}
+
 /// Joint references at every control step of `dt` (s), or where planning failed.
 pub fn references(setup: &Setup, task: &Task, grasp: &Grasp, dt: f64) -> Result<References, PlanFailure> {
     let chain = &setup.chain;
     let mut data = Data::new(chain);
     let timing = &setup.scene.timing;
     let rate = 1.0 / dt;
-    let opts = setup.flow_options();
+    let opts = reference_flow(setup.flow_options(), task.sample_rate, dt);
     let mut phases: Vec<String> = vec!["approach".into(), "descend".into(), "grasp".into()];
     phases.extend(task.segments.iter().map(|s| s.name.clone()));
     phases.extend(["release".to_string(), "retreat".to_string()]);
     let (release_phase, retreat_phase) = (phases.len() - 2, phases.len() - 1);
     let mut steps = Vec::new();
-    let approach = setup.approach(grasp, rate)?;
+    let approach = setup.approach(grasp, rate, opts)?;
 
     // Approach: minimum jerk in joint space from the start posture to the pre-grasp.
     let d: Vec<f64> = approach.q_pregrasp.iter().zip(&setup.q_start).map(|(a, b)| a - b).collect();

@@ -450,9 +450,9 @@ impl<'a> Runner<'a> {
             }
             _ => None,
         };
-        // Replay on every step but the two where the multibody's topology changes:
-        // the arm touches nothing (no arm colliders) and the held object has its
-        // contacts off. A friction grasp's pads touch the object: no replay.
+        // Replay on every step but the two where the hand's mass changes (grasp,
+        // release): the arm touches nothing (no arm colliders) and the held object
+        // is disabled. A friction grasp's pads touch the object: no replay.
         if self.grip.is_none() && k != self.refs.grasp_start && k != self.refs.release_start {
             let (_, v1) = self.sim.state();
             let a: Vec<f64> = v1.iter().zip(&v).map(|(x, y)| (x - y) / dt).collect();
