@@ -115,3 +115,104 @@ fn prismatic_joint_in_rapier_matches_the_model() {
     assert!(e1 < 1e-2, "{e1:e}");
     assert!((1.5..2.5).contains(&(e1 / e2)), "first order in dt: {e1:e} vs {e2:e}");
 }
+
+/// The held object is folded into the wrist body: before release the arm moves
+/// as arm + payload (the analytic payload model replays its torques, the bare
+/// arm does not); at release the object leaves from where the hand holds it with
+/// the velocity our Jacobian gives that point, then flies ballistically; the arm
+/// moves as the bare arm again.
+#[test]
+fn held_object_moves_with_the_hand_and_leaves_with_its_velocity() {
+    use postgrasp::engine::Props;
+    use postgrasp::kinematics::{frame_jacobian, frame_placement, ReferenceFrame};
+    use postgrasp::model::Payload;
+    let s = paper_setup(None);
+    let chain = &s.chain;
+    let o = &s.scene.object;
+    let mut d = Data::new(chain);
+    let tool = frame_placement(chain, &mut d, &Q0, s.frame);
+    // The box 0.05 m beyond the tool along its z, turned about it.
+    let tool_from_object = postgrasp::spatial::Pose::from_parts(
+        nalgebra::Translation3::new(0.0, 0.0, 0.05),
+        nalgebra::Rotation3::from_euler_angles(0.0, 0.0, 0.4),
+    );
+    let props = Props {
+        table_size: s.scene.table.size,
+        table_position: s.scene.table.position,
+        object_size: o.size,
+        object_mass: o.mass,
+        object_inertia_com: o.inertia_com,
+        base_from_object: tool * tool_from_object,
+        fingers: None,
+    };
+    let dt = 1e-3;
+    let mut sim = SimWorld::new(chain, Some(&props), &Q0, WorldOptions { dt, ..WorldOptions::default() });
+    let wrist = chain.frames[s.frame].body.unwrap();
+    let body_from_object = sim.attach_object(wrist).expect("attached");
+    assert!(sim.attached());
+    let body_from_frame = chain.frames[s.frame].body_from_frame;
+    let loaded = chain
+        .with_payload(&Payload {
+            frame: s.scene.tool_frame.clone(),
+            frame_from_com: body_from_frame.inverse() * body_from_object,
+            mass: o.mass,
+            inertia_com: o.inertia_com,
+        })
+        .unwrap();
+    let mut dl = Data::new(&loaded);
+    // Drive with `model`'s gravity compensation plus a PD towards a sinusoid; replay
+    // the step through arm + payload and through the bare arm (residuals in that order).
+    let drive = |sim: &mut SimWorld, k: usize, model: &postgrasp::model::Chain, dm: &mut Data| {
+        let (q, v) = sim.state();
+        let t = k as f64 * dt;
+        let mut tau = gravity_torques(model, dm, &q).clone();
+        for i in 0..7 {
+            tau[i] += 60.0 * (Q0[i] + 0.3 * (1.5 * t + i as f64).sin() - 0.3 * (i as f64).sin() - q[i])
+                + 12.0 * (0.45 * (1.5 * t + i as f64).cos() - v[i]);
+        }
+        sim.set_torques(tau.as_slice());
+        sim.step();
+        let (_, v1) = sim.state();
+        let a: Vec<f64> = v1.iter().zip(&v).map(|(x, y)| (x - y) / dt).collect();
+        let mut dd = Data::new(chain);
+        let mut dp = Data::new(&loaded);
+        ((rnea(&loaded, &mut dp, &q, &v, &a) - &tau).amax(), (rnea(chain, &mut dd, &q, &v, &a) - &tau).amax())
+    };
+    let (mut held_loaded, mut held_bare) = (0.0f64, f64::INFINITY);
+    for k in 0..400 {
+        let (loaded_res, bare_res) = drive(&mut sim, k, &loaded, &mut dl);
+        held_loaded = held_loaded.max(loaded_res);
+        held_bare = held_bare.min(bare_res);
+        // The object stays where the hand holds it.
+        let (q, _) = sim.state();
+        let expected = frame_placement(chain, &mut d, &q, s.frame) * tool_from_object;
+        let got = sim.object_pose().unwrap();
+        assert!((got.translation.vector - expected.translation.vector).norm() < 1e-12, "step {k}");
+    }
+    assert!(held_loaded < 0.02, "held: arm + payload replays to {held_loaded:e} N·m");
+    assert!(held_bare > 0.3, "held: the bare arm does not replay (best {held_bare:e} N·m)");
+
+    // The hand's velocity at the object's CoM, from the tool frame's Jacobian.
+    let (q, v) = sim.state();
+    let j = frame_jacobian(chain, &mut d, &q, s.frame, ReferenceFrame::LocalWorldAligned).clone();
+    let twist = j * nalgebra::DVector::from_column_slice(&v);
+    let (lin, ang) = (twist.fixed_rows::<3>(0).into_owned(), twist.fixed_rows::<3>(3).into_owned());
+    let before = sim.object_pose().unwrap();
+    let p_tool = frame_placement(chain, &mut d, &q, s.frame).translation.vector;
+    let v_com = lin + ang.cross(&(before.translation.vector - p_tool));
+    assert!(v_com.norm() > 0.05, "the hand moves at release: {:e} m/s", v_com.norm());
+    sim.release_object();
+    assert!(!sim.attached());
+    let (v_obj, w_obj) = sim.object_velocity().unwrap();
+    assert!((v_obj - v_com).norm() < 1e-9 * v_com.norm(), "{v_obj} against {v_com}");
+    assert!((w_obj - ang).norm() < 1e-9 * ang.norm(), "{w_obj} against {ang}");
+    assert!((sim.object_pose().unwrap().translation.vector - before.translation.vector).norm() < 1e-12);
+
+    // Free flight for one step (semi-implicit Euler: x₁ = x₀ + (v₀ + g dt) dt), far from the table.
+    let (free_res_loaded, free_res_bare) = drive(&mut sim, 400, chain, &mut Data::new(chain));
+    let after = sim.object_pose().unwrap().translation.vector;
+    let predicted = before.translation.vector + (v_com + chain.gravity * dt) * dt;
+    assert!((after - predicted).norm() < 1e-9, "ballistic: {after} against {predicted}");
+    assert!(free_res_bare < 0.02, "released: the bare arm replays to {free_res_bare:e} N·m");
+    assert!(free_res_loaded > 0.3, "released: arm + payload does not replay ({free_res_loaded:e} N·m)");
+}

@@ -259,6 +259,41 @@ impl SimWorld {
         self.object.and_then(|h| self.world.bodies.get(h)).map(|rb| pose_from_glam(rb.position()))
     }
 
+    /// Velocity of the object's CoM and its angular velocity, base frame (m/s, rad/s):
+    /// while held, the hand's at that point.
+    #[must_use]
+    pub fn object_velocity(&self) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        if let Some(held) = &self.held {
+            let com = self.object_pose()? * nalgebra::Point3::from(vec_from_glam(self.object_mprops.local_com));
+            return self.velocity_at(held.body, &com.coords);
+        }
+        let rb = self.world.bodies.get(self.object?)?;
+        Some((vec_from_glam(rb.velocity_at_point(rb.mass_properties().world_com)), vec_from_glam(rb.angvel())))
+    }
+
+    /// Velocity of the point `p` (base frame) fixed to arm body `body`, and the
+    /// body's angular velocity, from the joint velocities and the bodies' poses now:
+    /// `ω = Σ zⱼ vⱼ`, `ṗ = Σ zⱼ × (p − oⱼ) vⱼ` (`zⱼ vⱼ` for a prismatic joint) over
+    /// the joints from the base to `body`. (rapier's own link velocities are those
+    /// of the configuration before the step's position update: O(dt) off.)
+    fn velocity_at(&self, body: usize, p: &Vector3<f64>) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        let (_, v) = self.state();
+        let (mut lin, mut ang) = (Vector3::zeros(), Vector3::zeros());
+        let mut j = Some(body);
+        while let Some(i) = j {
+            let pose = self.body_pose(i)?;
+            let z = pose.rotation * self.axes[i];
+            if self.prismatic[i] {
+                lin += z * v[i];
+            } else {
+                lin += z.cross(&(p - pose.translation.vector)) * v[i];
+                ang += z * v[i];
+            }
+            j = self.parents[i];
+        }
+        Some((lin, ang))
+    }
+
     /// Pose of arm body `i` in the base frame.
     #[must_use]
     pub fn body_pose(&self, i: usize) -> Option<Pose> {
@@ -296,18 +331,17 @@ impl SimWorld {
     pub fn release_object(&mut self) {
         let Some(held) = self.held else { return };
         let pose = self.object_pose().map(|p| pose_to_glam(&p));
+        let (linvel, angvel) = self.object_velocity().unwrap_or_default();
         self.held = None;
         let own = self.own_mprops[held.body];
         self.coms[held.body] = vec_from_glam(own.local_com);
-        let object_com = self.object_mprops.local_com;
-        let Some(rb) = self.world.bodies.get_mut(self.arm[held.body]) else { return };
-        // The velocities of the one rigid body hand + object (its CoM is still the joint one).
-        let (linvel, angvel) = (pose.map_or(Vector::ZERO, |p| rb.velocity_at_point(p * object_com)), rb.angvel());
-        rb.set_additional_mass_properties(own, true);
+        if let Some(rb) = self.world.bodies.get_mut(self.arm[held.body]) {
+            rb.set_additional_mass_properties(own, true);
+        }
         if let (Some(obj), Some(pose)) = (self.object.and_then(|h| self.world.bodies.get_mut(h)), pose) {
             obj.set_position(pose, true);
-            obj.set_linvel(linvel, true);
-            obj.set_angvel(angvel, true);
+            obj.set_linvel(vec_to_glam(&linvel), true);
+            obj.set_angvel(vec_to_glam(&angvel), true);
             obj.set_enabled(true);
         }
     }
