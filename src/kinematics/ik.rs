@@ -575,6 +575,18 @@ pub fn follow_path<T: PathTarget>(
     // The first RK4 stage of an interval is the rate at the previous waypoint,
     // where the placements, J and JJᵀ's factor were just computed: it is taken there.
     let mut k1_ready = false;
+    // The last path evaluation: stages at one time share it (stages 2 and 3 of a
+    // substep, a substep's last and the next one's first, the interval's last and
+    // the waypoint's own target).
+    let mut last: Option<(f64, PathPoint)> = None;
+    let mut target_at = |time: f64| match last {
+        Some((t_prev, p)) if t_prev == time => p,
+        _ => {
+            let p = flow.path.target(time);
+            last = Some((time, p));
+            p
+        }
+    };
     for (k, &t) in times.iter().enumerate() {
         if opts.stop.is_some_and(|stop| stop()) {
             return Err(PathFailure {
@@ -592,7 +604,6 @@ pub fn follow_path<T: PathTarget>(
                     let h = (t - t0) / opts.substeps as f64;
                     for sub in 0..opts.substeps {
                         let ts = t0 + h * sub as f64;
-                        let mut last: Option<(f64, PathPoint)> = None;
                         for (stage, (dt, from)) in
                             [(0.0, 0.0), (h / 2.0, h / 2.0), (h / 2.0, h / 2.0), (h, h)].into_iter().enumerate()
                         {
@@ -603,13 +614,8 @@ pub fn follow_path<T: PathTarget>(
                             for (i, s) in qs.iter_mut().enumerate() {
                                 *s = q[i] + if stage == 0 { 0.0 } else { from * done[stage - 1][i] };
                             }
-                            // Stages 2 and 3 share a time: one path evaluation.
                             let time = ts + dt;
-                            let point = match last {
-                                Some((t_prev, p)) if t_prev == time => p,
-                                _ => flow.path.target(time),
-                            };
-                            last = Some((time, point));
+                            let point = target_at(time);
                             if flow.rate(data, At { q: &qs, t: time, target: &point }, &mut rest[0]).is_none() {
                                 return fail(k, (f64::NAN, f64::NAN), "singular Jacobian");
                             }
@@ -630,7 +636,7 @@ pub fn follow_path<T: PathTarget>(
                 }
             }
         }
-        let point = flow.path.target(t);
+        let point = target_at(t);
         let (r, fk_current) = flow.correct(data, &mut q, &point.pose);
         if !(r.0 <= TOL_POSITION && r.1 <= TOL_ORIENTATION) || q.iter().any(|x| !x.is_finite()) {
             return fail(k, r, "did not converge");
