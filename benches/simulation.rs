@@ -13,7 +13,7 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use postgrasp::control::ComputedTorque;
-use postgrasp::engine::{Props, SimWorld, WorldOptions};
+use postgrasp::engine::{SimWorld, WorldOptions};
 use postgrasp::model::Payload;
 use postgrasp::pipeline::{evaluate_run, Setup};
 use postgrasp::planning::{Scene, Task};
@@ -30,15 +30,7 @@ fn setup() -> Setup {
 fn bench(c: &mut Criterion) {
     let s = setup();
     let o = &s.scene.object;
-    let props = Props {
-        table_size: s.scene.table.size,
-        table_position: s.scene.table.position,
-        object_size: o.size,
-        object_mass: o.mass,
-        object_inertia_com: o.inertia_com,
-        base_from_object: o.base_from_object,
-        fingers: None,
-    };
+    let props = postgrasp::sim::scene_props(&s, None);
     // The arm holding the object in the air, under computed torque towards a fixed posture.
     let q0 = s.q_start.clone();
     let mut sim = SimWorld::new(&s.chain, Some(&props), &q0, WorldOptions::default());

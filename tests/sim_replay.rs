@@ -123,7 +123,6 @@ fn prismatic_joint_in_rapier_matches_the_model() {
 /// moves as the bare arm again.
 #[test]
 fn held_object_moves_with_the_hand_and_leaves_with_its_velocity() {
-    use postgrasp::engine::Props;
     use postgrasp::kinematics::{frame_jacobian, frame_placement, ReferenceFrame};
     use postgrasp::model::Payload;
     let s = paper_setup(None);
@@ -136,15 +135,8 @@ fn held_object_moves_with_the_hand_and_leaves_with_its_velocity() {
         nalgebra::Translation3::new(0.0, 0.0, 0.05),
         nalgebra::Rotation3::from_euler_angles(0.0, 0.0, 0.4),
     );
-    let props = Props {
-        table_size: s.scene.table.size,
-        table_position: s.scene.table.position,
-        object_size: o.size,
-        object_mass: o.mass,
-        object_inertia_com: o.inertia_com,
-        base_from_object: tool * tool_from_object,
-        fingers: None,
-    };
+    let props =
+        postgrasp::engine::Props { base_from_object: tool * tool_from_object, ..postgrasp::sim::scene_props(&s, None) };
     let dt = 1e-3;
     let mut sim = SimWorld::new(chain, Some(&props), &Q0, WorldOptions { dt, ..WorldOptions::default() });
     let wrist = chain.frames[s.frame].body.unwrap();
@@ -159,13 +151,12 @@ fn held_object_moves_with_the_hand_and_leaves_with_its_velocity() {
             inertia_com: o.inertia_com,
         })
         .unwrap();
-    let mut dl = Data::new(&loaded);
     // Drive with `model`'s gravity compensation plus a PD towards a sinusoid; replay
     // the step through arm + payload and through the bare arm (residuals in that order).
-    let drive = |sim: &mut SimWorld, k: usize, model: &postgrasp::model::Chain, dm: &mut Data| {
+    let drive = |sim: &mut SimWorld, k: usize, model: &postgrasp::model::Chain| {
         let (q, v) = sim.state();
         let t = k as f64 * dt;
-        let mut tau = gravity_torques(model, dm, &q).clone();
+        let mut tau = gravity_torques(model, &mut Data::new(model), &q).clone();
         for i in 0..7 {
             tau[i] += 60.0 * (Q0[i] + 0.3 * (1.5 * t + i as f64).sin() - 0.3 * (i as f64).sin() - q[i])
                 + 12.0 * (0.45 * (1.5 * t + i as f64).cos() - v[i]);
@@ -174,13 +165,12 @@ fn held_object_moves_with_the_hand_and_leaves_with_its_velocity() {
         sim.step();
         let (_, v1) = sim.state();
         let a: Vec<f64> = v1.iter().zip(&v).map(|(x, y)| (x - y) / dt).collect();
-        let mut dd = Data::new(chain);
-        let mut dp = Data::new(&loaded);
-        ((rnea(&loaded, &mut dp, &q, &v, &a) - &tau).amax(), (rnea(chain, &mut dd, &q, &v, &a) - &tau).amax())
+        let replay = |m: &postgrasp::model::Chain| (rnea(m, &mut Data::new(m), &q, &v, &a) - &tau).amax();
+        (replay(&loaded), replay(chain))
     };
     let (mut held_loaded, mut held_bare) = (0.0f64, f64::INFINITY);
     for k in 0..400 {
-        let (loaded_res, bare_res) = drive(&mut sim, k, &loaded, &mut dl);
+        let (loaded_res, bare_res) = drive(&mut sim, k, &loaded);
         held_loaded = held_loaded.max(loaded_res);
         held_bare = held_bare.min(bare_res);
         // The object stays where the hand holds it.
@@ -209,7 +199,7 @@ fn held_object_moves_with_the_hand_and_leaves_with_its_velocity() {
     assert!((sim.object_pose().unwrap().translation.vector - before.translation.vector).norm() < 1e-12);
 
     // Free flight for one step (semi-implicit Euler: x₁ = x₀ + (v₀ + g dt) dt), far from the table.
-    let (free_res_loaded, free_res_bare) = drive(&mut sim, 400, chain, &mut Data::new(chain));
+    let (free_res_loaded, free_res_bare) = drive(&mut sim, 400, chain);
     let after = sim.object_pose().unwrap().translation.vector;
     let predicted = before.translation.vector + (v_com + chain.gravity * dt) * dt;
     assert!((after - predicted).norm() < 1e-9, "ballistic: {after} against {predicted}");

@@ -268,7 +268,7 @@ impl SimWorld {
             return self.velocity_at(held.body, &com.coords);
         }
         let rb = self.world.bodies.get(self.object?)?;
-        Some((vec_from_glam(rb.velocity_at_point(rb.mass_properties().world_com)), vec_from_glam(rb.angvel())))
+        Some((vec_from_glam(rb.linvel()), vec_from_glam(rb.angvel())))
     }
 
     /// Velocity of the point `p` (base frame) fixed to arm body `body`, and the

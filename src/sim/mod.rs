@@ -8,4 +8,4 @@ pub mod references;
 pub mod run;
 
 pub use grip::{FrictionSettings, GripStep};
-pub use run::{simulate_run, SimOptions, SimResult, SimStatus, SimSummary, StepLog, TorqueTrace};
+pub use run::{scene_props, simulate_run, SimOptions, SimResult, SimStatus, SimSummary, StepLog, TorqueTrace};

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::control::ComputedTorque;
 use crate::dynamics::rnea;
-use crate::engine::{Props, SimWorld, WorldOptions};
+use crate::engine::{FingerSpec, Props, SimWorld, WorldOptions};
 use crate::error::Error;
 use crate::model::{Chain, Data};
 use crate::pipeline::{interrupt, IkFailure, PlanFailure, Setup};
@@ -295,6 +295,22 @@ pub fn simulate_run(setup: &Setup, task: &Task, grasp: &Grasp, opts: &SimOptions
     Ok(SimResult { summary, phases: refs.phases, log })
 }
 
+/// The scene's table and object as the engine takes them (the object where the
+/// scene puts it), with the fingers of a friction grasp.
+#[must_use]
+pub fn scene_props(setup: &Setup, fingers: Option<FingerSpec>) -> Props {
+    let o = &setup.scene.object;
+    Props {
+        table_size: setup.scene.table.size,
+        table_position: setup.scene.table.position,
+        object_size: o.size,
+        object_mass: o.mass,
+        object_inertia_com: o.inertia_com,
+        base_from_object: o.base_from_object,
+        fingers,
+    }
+}
+
 /// The state of one simulated run between steps.
 struct Runner<'a> {
     setup: &'a Setup,
@@ -331,15 +347,7 @@ impl<'a> Runner<'a> {
                 Models::new(m.clone(), m)
             }
         };
-        let props = Props {
-            table_size: setup.scene.table.size,
-            table_position: setup.scene.table.position,
-            object_size: o.size,
-            object_mass: o.mass,
-            object_inertia_com: o.inertia_com,
-            base_from_object: o.base_from_object,
-            fingers: grip.as_ref().map(|g| g.spec.clone()),
-        };
+        let props = scene_props(setup, grip.as_ref().map(|g| g.spec.clone()));
         let path =
             GraspPath { task, base_from_object0: o.base_from_object, object_from_grasp: grasp.object_from_grasp };
         let arm = grip.as_ref().map_or(chain, |g| &g.arm);
