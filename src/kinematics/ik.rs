@@ -647,11 +647,7 @@ pub fn follow_path<T: PathTarget>(
         };
         k1_ready = opts.integrator == Integrator::Rk4 && k + 1 < times.len();
         if k1_ready {
-            // qs = q + 0 · k, as the stage would form it.
-            for (s, x) in qs.iter_mut().zip(&q) {
-                *s = x + 0.0;
-            }
-            flow.rate_after(data, &chol, At { q: &qs, t, target: &point }, &mut k_rk[0]);
+            flow.rate_after(data, &chol, at, &mut k_rk[0]);
         }
         out.q.extend_from_slice(&q);
         out.v.extend_from_slice(&v);
