@@ -122,7 +122,7 @@ fn bad_scene_and_task_files_are_rejected_by_the_binary() {
 fn bad_command_lines_exit_2() {
     let tmp = tempfile::tempdir().unwrap();
     for (args, expect) in [
-        (vec!["--task", "tasks/task9.toml"], "tasks/task9.toml"),
+        (vec!["--task", "tasks/no_such_task.toml"], "tasks/no_such_task.toml"),
         (vec!["--grasps", "0"], "no grasp 0"),
         (vec!["--grasps", "x"], "invalid"),
         (vec!["--task", "tasks/task1.toml", "--task", "tasks/task1.toml"], "two tasks are named 'task1'"),

@@ -127,11 +127,11 @@ fn dynamics_round_trip_matches_pinocchio() {
 #[test]
 fn panda_and_ur5_match_pinocchio() {
     let panda = fixture("panda");
-    for urdf in ["../shared/reference/panda_description/urdf/panda.urdf", "urdf/panda.urdf"] {
+    for urdf in ["tests/fixtures/reference/panda_description/urdf/panda.urdf", "urdf/panda.urdf"] {
         round_trip(&panda, &panda, &["--urdf", urdf, "--base", "panda_link0", "--tip", "panda_hand_tcp"]);
     }
     let ur5 = fixture("ur5");
-    for urdf in ["../shared/reference/ur_description/urdf/ur5_robot.urdf", "urdf/ur5.urdf"] {
+    for urdf in ["tests/fixtures/reference/ur_description/urdf/ur5_robot.urdf", "urdf/ur5.urdf"] {
         round_trip(&ur5, &ur5, &["--urdf", urdf, "--base", "world", "--tip", "tool0"]);
     }
     // --base defaults to the URDF's root (world for the UR5).

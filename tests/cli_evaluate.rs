@@ -85,7 +85,7 @@ fn evaluate_bad_input_exits_2() {
     let dir = tempfile::tempdir().unwrap();
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["--grasps", "11"], "no grasp 11"),
-        (vec!["--task", "tasks/nope.toml"], "tasks/nope.toml"),
+        (vec!["--task", "tasks/no_such_task.toml"], "tasks/no_such_task.toml"),
         (vec!["--scene", "tests/corpus/urdf/zero_axis.urdf"], "zero_axis.urdf"),
     ];
     for (args, expect) in cases {

@@ -25,7 +25,7 @@ struct Robot {
 
 const PANDA: Robot = Robot {
     ours: "urdf/panda.urdf",
-    reference: "../shared/reference/panda_description/urdf/panda.urdf",
+    reference: "tests/fixtures/reference/panda_description/urdf/panda.urdf",
     base: "panda_link0",
     tips: &["panda_hand_tcp", "panda_link8", "panda_link7"],
     frames: &["panda_hand", "panda_link8", "panda_hand_tcp", "panda_leftfinger", "panda_rightfinger"],
@@ -33,7 +33,7 @@ const PANDA: Robot = Robot {
 
 const UR5: Robot = Robot {
     ours: "urdf/ur5.urdf",
-    reference: "../shared/reference/ur_description/urdf/ur5_robot.urdf",
+    reference: "tests/fixtures/reference/ur_description/urdf/ur5_robot.urdf",
     base: "world",
     tips: &["tool0", "ee_link", "wrist_3_link"],
     frames: &["tool0", "ee_link", "base", "base_link"],

@@ -106,9 +106,9 @@ fn same_geometry(g: &Geometry, t: &urdf_rs::Geometry, what: &str, link: &str) {
 #[test]
 fn makers_urdfs_read_alike() {
     for path in [
-        "../shared/reference/baxter_description/urdf/baxter.urdf",
-        "../shared/reference/panda_description/urdf/panda.urdf",
-        "../shared/reference/ur_description/urdf/ur5_robot.urdf",
+        "tests/fixtures/reference/baxter_description/urdf/baxter.urdf",
+        "tests/fixtures/reference/panda_description/urdf/panda.urdf",
+        "tests/fixtures/reference/ur_description/urdf/ur5_robot.urdf",
     ] {
         compare(&std::fs::read_to_string(common::repo(path)).unwrap(), path);
     }

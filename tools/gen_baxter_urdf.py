@@ -3,7 +3,7 @@
 
 The kinematic and inertial parameters below are facts published by Rethink
 Robotics in their Baxter description (BSD licence; the redistribution used is
-example-robot-data 6.0.0, in ../shared/reference/baxter_description/).  The
+example-robot-data 6.0.0, in tests/fixtures/reference/baxter_description/).  The
 structure, names and primitive geometry are postgrasp's: visuals and collisions
 are cylinders and boxes sized from the reference's collision primitives, so no
 meshes are needed.

@@ -4,7 +4,7 @@
 The kinematic and inertial parameters below (joint origins, axes, limits and
 damping; link masses, centres of mass and inertias) are facts published by
 Franka Emika in franka_description (Apache-2.0; the redistribution used is
-example-robot-data 6.0.0, in ../shared/reference/panda_description/, see its
+example-robot-data 6.0.0, in tests/fixtures/reference/panda_description/, see its
 LICENSE and NOTICE.md). The structure of this file and its primitive geometry
 (a cylinder along each link, a housing at each joint, boxes for the hand, and
 for the fingers the maker's own collision boxes) are postgrasp's, so no meshes

@@ -6,7 +6,7 @@ The kinematic and inertial parameters below (joint origins, axes and limits;
 link masses, centres of mass and inertias; the `base`, `tool0` and `ee_link`
 frames) are facts published by Universal Robots / ROS-Industrial in
 ur_description (BSD; the redistribution used is example-robot-data 6.0.0, in
-../shared/reference/ur_description/, see its NOTICE.md). The structure of this
+tests/fixtures/reference/ur_description/, see its NOTICE.md). The structure of this
 file and its primitive geometry (a cylinder along each link and a housing at
 each joint) are postgrasp's, so no meshes are needed.
 

@@ -2,7 +2,7 @@
 """Golden values for postgrasp's analytic core from an independent implementation.
 
 Pinocchio (PyPI package `pin`, tested with 4.1.0) loads Rethink's reference URDF
-(../shared/reference/baxter_description/urdf/baxter.urdf, not postgrasp's own
+(tests/fixtures/reference/baxter_description/urdf/baxter.urdf, not postgrasp's own
 file), locks every joint but one arm's seven at 0, and evaluates random states
 within the joint limits. Written once and committed as
 tests/fixtures/pinocchio_baxter.json; CI does not need Pinocchio.
@@ -22,7 +22,7 @@ import sys
 import numpy as np
 import pinocchio as pin
 
-REF = "../shared/reference/baxter_description/urdf/baxter.urdf"
+REF = "tests/fixtures/reference/baxter_description/urdf/baxter.urdf"
 ARM = ["s0", "s1", "e0", "e1", "w0", "w1", "w2"]
 # A 0.4 kg box 0.15 x 0.5 x 0.2 m, offset and rotated in the tool frame.
 PAYLOAD = {"mass": 0.4, "size": [0.15, 0.5, 0.2], "xyz": [0.01, -0.02, 0.05], "rpy": [0.1, 0.2, 0.3]}
@@ -73,8 +73,8 @@ def case(model, frame, q, v, a, u, gravity):
 
 
 ROBOTS = {
-    "panda": ("../shared/reference/panda_description/urdf/panda.urdf", "panda_link0", "panda_hand_tcp", 20171013),
-    "ur5": ("../shared/reference/ur_description/urdf/ur5_robot.urdf", "world", "tool0", 20171014),
+    "panda": ("tests/fixtures/reference/panda_description/urdf/panda.urdf", "panda_link0", "panda_hand_tcp", 20171013),
+    "ur5": ("tests/fixtures/reference/ur_description/urdf/ur5_robot.urdf", "world", "tool0", 20171014),
 }
 
 

@@ -51,9 +51,9 @@ pub fn corpus(dir: &str) -> Vec<CorpusCase> {
     cases
 }
 
-/// Rethink's reference URDF, beside the clone in ../shared.
+/// Rethink's URDF as published, shipped in tests/fixtures/reference/.
 pub fn reference_urdf() -> PathBuf {
-    repo("../shared/reference/baxter_description/urdf/baxter.urdf")
+    repo("tests/fixtures/reference/baxter_description/urdf/baxter.urdf")
 }
 
 pub fn project_tree() -> RobotTree {
