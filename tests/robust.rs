@@ -47,6 +47,23 @@ fn statistics_match_numpy_and_scipy() {
     assert_eq!(kendall_tau_b(&[1.0, 2.0, 3.0], &[3.0, 2.0, 1.0]), -1.0);
 }
 
+/// Kendall's τ-b on samples with pairs tied in both at once equals SciPy's: such
+/// a pair counts in both tie terms of the denominator (counting it in one only
+/// shifts every case below by more than 1e-3).
+#[test]
+fn kendall_tau_b_with_joint_ties_matches_scipy() {
+    let g = golden();
+    let cases = g["joint_tie_cases"].as_array().unwrap();
+    let with_joint_ties = cases.iter().filter(|c| c["pairs_tied_in_both"].as_u64().unwrap() > 0).count();
+    assert!(with_joint_ties >= 4, "the golden cases must hold pairs tied in both");
+    for case in cases {
+        let (x, y) = (f64s(&case["x"]), f64s(&case["y"]));
+        let want = case["kendall_tau_b"].as_f64().unwrap();
+        let got = kendall_tau_b(&x, &y);
+        assert!((got - want).abs() < 1e-12, "n {}: {got} vs scipy {want}", x.len());
+    }
+}
+
 /// Every dimension of a 2^k-point scrambled Sobol design has one point in each
 /// of the 2^k equal intervals; the same seed gives the same points, another
 /// seed others.

@@ -33,4 +33,22 @@ for n in [1, 2, 3, 7, 10, 15, 20, 33, 100]:
     total = sum(v * max(Fraction(0), Fraction(i + 1, n) - max(Fraction(i, n), alpha)) for i, v in enumerate(s))
     case["cvar90"] = float(total / (1 - alpha))
     cases.append(case)
-print(json.dumps({"numpy": np.__version__, "scipy": scipy.__version__, "cases": cases}, indent=1))
+
+# Kendall's tau-b on data tied in both samples at once (pairs (i, j) with
+# x_i = x_j and y_i = y_j), which tau-b's denominator counts in both tie terms:
+# both samples coarse, so joint ties are many; the count of such pairs is
+# recorded so a test can see the case holds some.
+rng_joint = np.random.default_rng(20261217)
+joint = []
+for n in [4, 9, 16, 30, 64]:
+    x = rng_joint.integers(0, 4, size=n).astype(float)
+    y = (x + rng_joint.integers(-1, 2, size=n)).astype(float)
+    both = sum(1 for i in range(n) for j in range(i + 1, n) if x[i] == x[j] and y[i] == y[j])
+    joint.append({"x": x.tolist(), "y": y.tolist(), "pairs_tied_in_both": both,
+                  "kendall_tau_b": float(kendalltau(x, y, variant="b").statistic)})
+# A hand-made case: two pairs tied in both, one in x only, one in y only.
+x = [1.0, 1.0, 2.0, 2.0, 3.0, 3.0, 4.0]
+y = [5.0, 5.0, 6.0, 6.0, 7.0, 8.0, 7.0]
+joint.append({"x": x, "y": y, "pairs_tied_in_both": 2, "kendall_tau_b": float(kendalltau(x, y, variant="b").statistic)})
+print(json.dumps({"numpy": np.__version__, "scipy": scipy.__version__, "cases": cases, "joint_tie_cases": joint},
+                 indent=1))
