@@ -186,6 +186,8 @@ pub struct DynamicsArgs {
     /// Output CSV.
     #[arg(long)]
     output: PathBuf,
+    #[command(flatten)]
+    large: Large,
 }
 
 /// Which scene, tasks and grasps to run.
@@ -463,6 +465,7 @@ impl DynamicsArgs {
             payload,
             input: self.input,
             output: self.output,
+            limits: self.large.limits(),
         })
     }
 }
@@ -577,6 +580,14 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Set by the panic hook when a `print!` met a closed stdout.
+static STDOUT_CLOSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Whether an error is a write to a closed pipe.
+fn broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| c.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe))
+}
+
 /// Exit code for an error: 130 when interrupted, 2 when the user's input is at fault, else 1.
 fn exit_code(e: &anyhow::Error) -> i32 {
     if e.chain().any(|c| c.is::<Interrupted>()) {
@@ -600,6 +611,11 @@ pub fn main() -> i32 {
             .map(|s| s.to_string())
             .or_else(|| info.payload().downcast_ref::<String>().cloned())
             .unwrap_or_default();
+        // A closed stdout (`postgrasp ... | head`): print! panics on EPIPE; stop quietly.
+        if msg.contains("failed printing to stdout") && msg.contains("Broken pipe") {
+            STDOUT_CLOSED.store(true, std::sync::atomic::Ordering::SeqCst);
+            return;
+        }
         let loc = info.location().map(|l| format!(" ({}:{})", l.file(), l.line())).unwrap_or_default();
         eprintln!("postgrasp: internal error, please report it: {msg}{loc}");
     }));
@@ -614,6 +630,9 @@ pub fn main() -> i32 {
     };
     match std::panic::catch_unwind(|| execute(cli)) {
         Ok(Ok(())) => 0,
+        // Nobody reads what is left to print: exit quietly, as ripgrep does.
+        Ok(Err(e)) if broken_pipe(&e) => 0,
+        Err(_) if STDOUT_CLOSED.load(std::sync::atomic::Ordering::SeqCst) => 0,
         Ok(Err(e)) => {
             eprintln!("postgrasp: error: {e}");
             for cause in e.chain().skip(1) {

@@ -140,10 +140,11 @@ fn repository_files() -> Vec<PathBuf> {
                 if !skipped {
                     walk(&path, out);
                 }
-            } else if !name.ends_with(".tmp")
-                && !(path.parent() == Some(&repo("recordings")) && name.ends_with(".mcap"))
-            {
-                out.push(path);
+            } else {
+                let run_output = path.parent() == Some(&repo("recordings")) && name.ends_with(".mcap");
+                if !(name.ends_with(".tmp") || run_output) {
+                    out.push(path);
+                }
             }
         }
     }

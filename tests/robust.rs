@@ -356,7 +356,11 @@ fn merge_refuses_an_inconsistent_split() {
     assert_eq!(code, Some(2));
     assert!(err.contains("missing shards: 2/2"), "{err}");
     let (code, err) = merge(&["s1", "s1/shards/robust_1_of_2.bin", "s2"]);
-    assert_eq!(code, Some(0), "the same file twice is one file: {err}");
+    assert_eq!(code, Some(2), "a shard named twice: {err}");
+    assert!(err.contains("is named twice"), "{err}");
+    let (code, err) = merge(&["s1", "s2", "s2"]);
+    assert_eq!(code, Some(2), "a folder named twice: {err}");
+    assert!(err.contains("is named twice"), "{err}");
     std::fs::copy(d.join("s1/shards/robust_1_of_2.bin"), d.join("s2/shards/robust_1_of_2.bin")).unwrap();
     let (code, err) = merge(&["s1", "s2"]);
     assert_eq!(code, Some(2));

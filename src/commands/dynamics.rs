@@ -6,10 +6,12 @@ use std::path::PathBuf;
 use anyhow::Context;
 use nalgebra::{Translation3, Vector3};
 
-use crate::error::BadInput;
-use crate::export::{csv, fmt_f64, write_atomic};
+use crate::error::{BadInput, Interrupted};
+use crate::export::{check_output_path, fmt_f64, write_atomic};
 use crate::model::{Chain, ChainOptions, Payload, RobotTree, STANDARD_GRAVITY};
-use crate::pipeline::states::{dynamics_table, StateTable};
+use crate::pipeline::interrupt;
+use crate::pipeline::states::{count_rows, dynamics_column_count, dynamics_columns, dynamics_table, StateReader};
+use crate::planning::Limits;
 use crate::spatial::{rotation_from_rpy, Pose};
 
 /// A payload given on the command line: a uniform box.
@@ -58,6 +60,8 @@ pub struct DynamicsOptions {
     pub input: PathBuf,
     /// Output CSV.
     pub output: PathBuf,
+    /// Bounds on the input file and the output's cells (`--allow-large` lifts them).
+    pub limits: Limits,
 }
 
 /// Refuse an output path whose directory does not exist, before any work is done.
@@ -66,12 +70,16 @@ pub fn check_output_dir(path: &std::path::Path) -> Result<(), BadInput> {
     if !dir.is_dir() {
         return Err(BadInput(format!("cannot write {}: directory {} does not exist", path.display(), dir.display())));
     }
-    Ok(())
+    check_output_path(path)
 }
+
+/// Cells (output rows x columns) computed and written between two checks for an interrupt.
+const CELLS_PER_CHUNK: u64 = 1 << 18;
 
 /// Run `dynamics`; returns the number of rows written.
 pub fn run(opts: &DynamicsOptions) -> anyhow::Result<usize> {
     check_output_dir(&opts.output)?;
+    crate::input::check_input_file(&opts.input, opts.limits.state_file_bytes, opts.limits.allow_large)?;
     let tree = RobotTree::from_file(&opts.urdf)?;
     let (base, tip) = match &opts.chain {
         ChainSpec::BaxterArm(left) => {
@@ -93,15 +101,64 @@ pub fn run(opts: &DynamicsOptions) -> anyhow::Result<usize> {
     }
     let frame = chain.frame_id(&frame_name)?;
     let joints = chain.joint_names();
-    let table = StateTable::read(&opts.input, &joints, &format!("chain {base} -> {tip}"))?;
-    let (computed, values) = dynamics_table(&chain, frame, &table);
-    let header: Vec<String> = table.header.iter().chain(&computed).cloned().collect();
-    let rows: Vec<Vec<String>> = table
-        .records
-        .iter()
-        .zip(&values)
-        .map(|(record, v)| record.iter().cloned().chain(v.iter().map(|x| fmt_f64(*x))).collect())
-        .collect();
-    write_atomic(&opts.output, |w| csv::table(w, &header, &rows)).context("writing the dynamics output")?;
-    Ok(rows.len())
+    let mut reader = StateReader::open(&opts.input, &joints, &format!("chain {base} -> {tip}"))?;
+    // The output's size, from the header and a row count, before any row is computed.
+    let rows = count_rows(&opts.input)?;
+    let columns = reader.header().len() as u64 + dynamics_column_count(joints.len(), reader.has_direction());
+    opts.limits.check_input(
+        &format!("{} ({rows} rows x {columns} columns, {} joints)", opts.input.display(), joints.len()),
+        "output cells",
+        rows as f64 * columns as f64,
+        opts.limits.dynamics_cells,
+    )?;
+    let chunk = usize::try_from((CELLS_PER_CHUNK / columns.max(1)).clamp(1, 4096)).unwrap_or(1);
+    let mut header: Vec<String> = reader.header().to_vec();
+    header.extend(dynamics_columns(&joints, reader.has_direction()));
+    // The rows stream through in chunks; a bad row or an interrupt stops the
+    // write, and the temp file is removed (nothing is left under the output's name).
+    let mut stopped: Option<anyhow::Error> = None;
+    let mut written = 0usize;
+    let result = write_atomic(&opts.output, |w| {
+        let mut wr = ::csv::Writer::from_writer(w);
+        wr.write_record(&header)?;
+        loop {
+            if interrupt::requested() {
+                stopped =
+                    Some(Interrupted(format!("dynamics interrupted after {written} rows: nothing written")).into());
+                return Err(std::io::Error::other("interrupted"));
+            }
+            let table = match reader.next_chunk(chunk) {
+                Ok(t) => t,
+                Err(e) => {
+                    stopped = Some(e.into());
+                    return Err(std::io::Error::other("bad input"));
+                }
+            };
+            if table.states.is_empty() {
+                break;
+            }
+            let (_, values) = dynamics_table(&chain, frame, &table);
+            if let Some(k) = values.iter().position(|v| v.iter().any(|x| !x.is_finite())) {
+                stopped = Some(
+                    BadInput(format!(
+                        "{}: row {}: the dynamics are not finite (a state too large to compute with)",
+                        opts.input.display(),
+                        written + k + 2
+                    ))
+                    .into(),
+                );
+                return Err(std::io::Error::other("bad input"));
+            }
+            for (record, v) in table.records.iter().zip(&values) {
+                wr.write_record(record.iter().cloned().chain(v.iter().map(|x| fmt_f64(*x))))?;
+            }
+            written += values.len();
+        }
+        wr.flush()
+    });
+    if let Some(e) = stopped {
+        return Err(e);
+    }
+    result.context("writing the dynamics output")?;
+    Ok(written)
 }

@@ -10,7 +10,7 @@ use crate::commands::{progress_bar, write_figure};
 use crate::error::Interrupted;
 use crate::export::{csv, json, markdown, plots, prepare_out_dir, write_atomic, write_bytes};
 use crate::metrics::selection::Norm;
-use crate::pipeline::{evaluate_all, interrupt, InputSpec, Inputs, RunResult, RunStatus, TaskOutcome};
+use crate::pipeline::{evaluate_all, InputSpec, Inputs, RunResult, RunStatus, TaskOutcome};
 use crate::planning::Task;
 
 /// What `evaluate` runs and where it writes.
@@ -31,7 +31,7 @@ pub struct EvaluateOptions {
 /// Run `evaluate`.
 pub fn run(opts: &EvaluateOptions) -> anyhow::Result<()> {
     let inputs = Inputs::load(&opts.inputs)?;
-    prepare_out_dir(&opts.out, &["report", "waypoints"])?;
+    let _lock = prepare_out_dir(&opts.out, &["report", "waypoints"])?;
     let total = (inputs.tasks.len() * inputs.grasps.len()) as u64;
     let pb = progress_bar(total, opts.quiet || opts.json, "evaluating");
     let joints = inputs.setup.chain.joint_names();
@@ -42,7 +42,8 @@ pub fn run(opts: &EvaluateOptions) -> anyhow::Result<()> {
     })?;
     pb.finish_and_clear();
     write_evaluation(&inputs, &outcomes, opts.norm, &opts.out)?;
-    let md = markdown::evaluation_report(&inputs, &outcomes, opts.norm, interrupt::requested());
+    let interrupted = crate::pipeline::sweep::any_interrupted(&outcomes);
+    let md = markdown::evaluation_report(&inputs, &outcomes, opts.norm, interrupted);
     let report_md = opts.out.join("report").join("report.md");
     write_bytes(&report_md, md.as_bytes())?;
     let mut stdout = std::io::stdout().lock();
@@ -53,7 +54,7 @@ pub fn run(opts: &EvaluateOptions) -> anyhow::Result<()> {
         write!(stdout, "{}", markdown::tables(&inputs, &outcomes, opts.norm))?;
         writeln!(stdout, "wrote {}", report_md.display())?;
     }
-    if interrupt::requested() {
+    if interrupted {
         let runs = outcomes.iter().flat_map(|o| &o.runs);
         let done = runs.clone().filter(|r| r.status != RunStatus::Interrupted).count();
         anyhow::bail!(Interrupted(format!(

@@ -97,17 +97,18 @@ fn prepare(r: &ParetoRequest) -> anyhow::Result<Prepared> {
         (inputs.tasks[0].source.clone(), inputs.tasks[0].source_text.clone()),
     ];
     if let GraspSelection::File(p) = &selection {
-        let text = std::fs::read_to_string(p).map_err(|e| BadInput(format!("{}: cannot read: {e}", p.display())))?;
+        let text = crate::planning::candidates::read_candidate_text(p, &limits)?;
         texts.push((p.display().to_string(), text));
     }
-    let digests = shard::input_digests(&texts.iter().map(|(n, t)| (n.clone(), t.as_str())).collect::<Vec<_>>());
+    let mut digests = shard::input_digests(&texts.iter().map(|(n, t)| (n.clone(), t.as_str())).collect::<Vec<_>>());
+    digests.push(inputs.setup.urdf_digest.clone());
     Ok(Prepared { inputs, grasps, grasp_set, objectives: r.objectives.clone(), weights, digests })
 }
 
 /// Run `pareto`.
 pub fn run(opts: &ParetoOptions) -> anyhow::Result<()> {
     let p = prepare(&opts.request)?;
-    prepare_out_dir(&opts.out, &[if opts.shard.is_some() { "shards" } else { "report" }])?;
+    let _lock = prepare_out_dir(&opts.out, &[if opts.shard.is_some() { "shards" } else { "report" }])?;
     let selected: Vec<usize> = opts.shard.map_or_else(|| (0..p.grasps.len()).collect(), |s| s.select(p.grasps.len()));
     let mine: Vec<Grasp> = selected.iter().map(|&i| p.grasps[i].clone()).collect();
     let (setup, task) = (&p.inputs.setup, &p.inputs.tasks[0]);
@@ -151,7 +152,7 @@ pub fn merge(paths: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
     if merged.results.len() != p.grasps.len() {
         anyhow::bail!(BadInput("the shards were run on another candidate set".into()));
     }
-    prepare_out_dir(out, &["report"])?;
+    let _lock = prepare_out_dir(out, &["report"])?;
     finish(&p, &merged.results, out, quiet)
 }
 

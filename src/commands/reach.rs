@@ -55,6 +55,9 @@ pub fn scan(args: &ReachOptions) -> anyhow::Result<(Vec<ReachCell>, String)> {
             args.step, args.span
         )));
     }
+    if !(args.margin.is_finite() && args.margin >= 0.0) {
+        anyhow::bail!(BadInput(format!("--margin must be a finite angle >= 0 rad, got {}", args.margin)));
+    }
     let side = 2.0 * (args.span / args.step + 1e-9).floor() + 1.0;
     args.limits.check_input("--span / --step", "grid points", side * side, args.limits.reach_points)?;
     let spec =

@@ -100,7 +100,8 @@ pub struct Study {
 }
 
 fn read_text(p: &Path) -> Result<String, BadInput> {
-    std::fs::read_to_string(p).map_err(|e| BadInput(format!("{}: cannot read: {e}", p.display())))
+    crate::input::read_text_bounded(p, crate::input::MAX_TEXT_FILE_BYTES, false)
+        .map_err(|e| BadInput(format!("{}: cannot read: {e}", p.display())))
 }
 
 /// Load and check everything a request names.
@@ -175,7 +176,8 @@ pub fn prepare(request: &RobustRequest) -> anyhow::Result<Study> {
         }
         None => None,
     };
-    let digests = shard::input_digests(&texts.iter().map(|(n, t)| (n.clone(), t.as_str())).collect::<Vec<_>>());
+    let mut digests = shard::input_digests(&texts.iter().map(|(n, t)| (n.clone(), t.as_str())).collect::<Vec<_>>());
+    digests.push(inputs.setup.urdf_digest.clone());
     let units = units(&vary, joints, request.samples, request.seed);
     Ok(Study { request: request.clone(), inputs, grasps, grasp_set, vary, units, weights, claims, digests })
 }
@@ -209,7 +211,7 @@ impl Study {
 /// Run `robust`.
 pub fn run(opts: &RobustOptions) -> anyhow::Result<()> {
     let study = prepare(&opts.request)?;
-    prepare_out_dir(&opts.out, &[if opts.shard.is_some() { "shards" } else { "report" }])?;
+    let _lock = prepare_out_dir(&opts.out, &[if opts.shard.is_some() { "shards" } else { "report" }])?;
     let selected: Vec<usize> = match opts.shard {
         Some(s) => s.select(study.units.len()),
         None => (0..study.units.len()).collect(),
@@ -263,7 +265,7 @@ pub fn merge(paths: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
     if merged.results.len() != study.units.len() {
         anyhow::bail!(BadInput("the shards were run on another design".into()));
     }
-    prepare_out_dir(out, &["report"])?;
+    let _lock = prepare_out_dir(out, &["report"])?;
     finish(&study, &merged.results, out, quiet)
 }
 

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use crate::commands::sweep::{simulate_all, split, write_layout, SimOutputs};
 use crate::error::Interrupted;
 use crate::export::{markdown, prepare_out_dir};
-use crate::pipeline::{evaluate_run, interrupt, InputSpec, Inputs};
+use crate::pipeline::{evaluate_run, InputSpec, Inputs};
 use crate::planning::Limits;
 use crate::sim::SimOptions;
 
@@ -44,16 +44,20 @@ pub fn run(opts: &SimulateOptions) -> anyhow::Result<()> {
     let inputs = Inputs::load(&spec)?;
     inputs.check_simulation(SimOptions::default().world.dt)?;
     let subs: &[&str] = if opts.step_logs { &["sim"] } else { &[] };
-    prepare_out_dir(&opts.out, subs)?;
+    let _lock = prepare_out_dir(&opts.out, subs)?;
     let (task, grasp) = (&inputs.tasks[0], &inputs.grasps[0]);
     let analytic = evaluate_run(&inputs.setup, task, grasp)?;
     let outputs = SimOutputs { record: opts.record, step_logs: opts.step_logs };
     let simulated = simulate_all(&inputs, &[0], &[&analytic], &opts.out, outputs, &|| {})?;
-    write_layout(&inputs, &simulated, &opts.out)?;
-    let (summaries, _) = split(simulated);
-    if interrupt::requested() {
+    // Interrupted is what the run says, not the signal: a signal after the run
+    // has finished leaves its complete outputs and exit code 0.
+    let (summaries, _) = split(simulated.clone());
+    if analytic.status == crate::pipeline::RunStatus::Interrupted
+        || summaries.iter().any(|s| s.status == crate::sim::SimStatus::Interrupted)
+    {
         anyhow::bail!(Interrupted("simulate interrupted: nothing was written".into()));
     }
+    write_layout(&inputs, &simulated, &opts.out)?;
     print!("{}", markdown::sim_comparison_table(&summaries));
     let stem = format!("{}_g{:02}", task.name, grasp.number);
     if opts.step_logs {

@@ -180,11 +180,32 @@ pub(crate) fn write_simulation_report(
     Ok(markdown::simulation_report(inputs, summaries, figure.as_ref().map(|(t, s)| (t.as_str(), s.as_str()))))
 }
 
-/// One (task, grasp) of a sweep: the analytic run and the simulated one.
+/// One (task, grasp) of a sweep: the analytic run, the simulated one, and the
+/// per-run files the shard wrote (path relative to its output folder, size in
+/// bytes, SHA-256), which `merge` verifies before it copies them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub(crate) struct SweepUnit {
     run: RunResult,
     simulated: Simulated,
+    files: Vec<(String, u64, String)>,
+}
+
+/// The per-run files of `unit` that exist under `out`, with their sizes and digests.
+fn listed_files(
+    request: &SweepRequest,
+    inputs: &Inputs,
+    unit: usize,
+    out: &Path,
+) -> anyhow::Result<Vec<(String, u64, String)>> {
+    let mut listed = Vec::new();
+    for f in run_files(request, inputs, unit) {
+        let path = out.join(&f);
+        if path.exists() {
+            let bytes = std::fs::read(&path).map_err(|e| BadInput(format!("{}: cannot read: {e}", path.display())))?;
+            listed.push((f.display().to_string(), bytes.len() as u64, shard::sha256_hex(&bytes)));
+        }
+    }
+    Ok(listed)
 }
 
 fn load(request: &SweepRequest) -> anyhow::Result<(Inputs, Vec<(String, u64)>)> {
@@ -192,7 +213,8 @@ fn load(request: &SweepRequest) -> anyhow::Result<(Inputs, Vec<(String, u64)>)> 
     inputs.check_simulation(SimOptions::default().world.dt)?;
     let mut texts = vec![(inputs.setup.scene.source.clone(), inputs.setup.scene.source_text.clone())];
     texts.extend(inputs.tasks.iter().map(|t| (t.source.clone(), t.source_text.clone())));
-    let digests = shard::input_digests(&texts.iter().map(|(n, t)| (n.clone(), t.as_str())).collect::<Vec<_>>());
+    let mut digests = shard::input_digests(&texts.iter().map(|(n, t)| (n.clone(), t.as_str())).collect::<Vec<_>>());
+    digests.push(inputs.setup.urdf_digest.clone());
     Ok((inputs, digests))
 }
 
@@ -221,7 +243,7 @@ pub fn run(opts: &SweepOptions) -> anyhow::Result<()> {
     if opts.shard.is_some() {
         subs[0] = "shards";
     }
-    prepare_out_dir(&opts.out, &subs)?;
+    let _lock = prepare_out_dir(&opts.out, &subs)?;
     let count = inputs.pairs().len();
     let selected: Vec<usize> = opts.shard.map_or_else(|| (0..count).collect(), |s| s.select(count));
     let pb = progress_bar(2 * selected.len() as u64, opts.quiet, "sweep");
@@ -239,11 +261,12 @@ pub fn run(opts: &SweepOptions) -> anyhow::Result<()> {
         if interrupt::requested() {
             anyhow::bail!(Interrupted(format!("sweep shard {}/{} interrupted: no shard file written", s.k, s.n)));
         }
-        let results = selected
-            .iter()
-            .copied()
-            .zip(runs.into_iter().zip(simulated).map(|(run, simulated)| SweepUnit { run, simulated }));
-        let path = shard::save(&opts.out, "sweep", r, digests, s, count, results.collect())?;
+        let mut results = Vec::with_capacity(selected.len());
+        for (&unit, (run, simulated)) in selected.iter().zip(runs.into_iter().zip(simulated)) {
+            let files = listed_files(r, &inputs, unit, &opts.out)?;
+            results.push((unit, SweepUnit { run, simulated, files }));
+        }
+        let path = shard::save(&opts.out, "sweep", r, digests, s, count, results)?;
         if !opts.quiet {
             println!("shard {}/{}: {} of {count} runs; wrote {}", s.k, s.n, selected.len(), path.display());
         }
@@ -266,15 +289,36 @@ pub fn merge(paths: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
     if request.step_logs {
         subs.push("sim");
     }
-    prepare_out_dir(out, &subs)?;
-    for (unit, source) in merged.sources.iter().enumerate() {
-        let from = source.parent().and_then(Path::parent).unwrap_or(Path::new("."));
-        for f in run_files(&request, &inputs, unit) {
-            let src = from.join(&f);
-            if src.exists() {
-                let bytes =
-                    std::fs::read(&src).map_err(|e| BadInput(format!("{}: cannot read: {e}", src.display())))?;
-                write_bytes(&out.join(&f), &bytes)?;
+    let _lock = prepare_out_dir(out, &subs)?;
+    // Every listed file is verified before anything is copied, and again as it is copied.
+    let verified = |source: &Path, from: &Path, (f, size, digest): &(String, u64, String)| -> anyhow::Result<Vec<u8>> {
+        let src = from.join(f);
+        let bytes = std::fs::read(&src).map_err(|e| {
+            BadInput(format!("{}: cannot read {f}, which the shard {} lists: {e}", src.display(), source.display()))
+        })?;
+        if bytes.len() as u64 != *size || shard::sha256_hex(&bytes) != *digest {
+            anyhow::bail!(BadInput(format!(
+                "{}: not the file the shard {} wrote ({} bytes, {size} listed, or another SHA-256): merge refuses it",
+                src.display(),
+                source.display(),
+                bytes.len()
+            )));
+        }
+        Ok(bytes)
+    };
+    for copy in [false, true] {
+        for (unit, source) in merged.sources.iter().enumerate() {
+            let from = source.parent().and_then(Path::parent).unwrap_or(Path::new("."));
+            let expected: Vec<String> =
+                run_files(&request, &inputs, unit).iter().map(|f| f.display().to_string()).collect();
+            for file in &merged.results[unit].files {
+                if !expected.contains(&file.0) {
+                    anyhow::bail!(BadInput(format!("{}: lists {}, not a file of its run", source.display(), file.0)));
+                }
+                let bytes = verified(source, from, file)?;
+                if copy {
+                    write_bytes(&out.join(&file.0), &bytes)?;
+                }
             }
         }
     }
@@ -294,7 +338,9 @@ fn finish(
     let outcomes = outcomes(inputs, runs, Norm::Integral);
     let (summaries, traces) = split(simulated);
     write_evaluation(inputs, &outcomes, Norm::Integral, out)?;
-    let mut md = markdown::evaluation_report(inputs, &outcomes, Norm::Integral, interrupt::requested());
+    let interrupted = crate::pipeline::sweep::any_interrupted(&outcomes)
+        || summaries.iter().any(|s| s.status == SimStatus::Interrupted);
+    let mut md = markdown::evaluation_report(inputs, &outcomes, Norm::Integral, interrupted);
     md.push_str(&write_simulation_report(inputs, &summaries, &traces, out)?);
     let report = out.join("report").join("report.md");
     write_bytes(&report, md.as_bytes())?;
@@ -310,7 +356,7 @@ fn finish(
         println!("{} simulated runs: {}", summaries.len(), c.join(", "));
         println!("wrote {}", report.display());
     }
-    if interrupt::requested() {
+    if interrupted {
         let done = summaries.iter().filter(|s| s.status != SimStatus::Interrupted).count();
         anyhow::bail!(Interrupted(format!(
             "sweep interrupted: {done} of {} simulated runs finished and were written; the summaries in {} list every run's status",

@@ -110,7 +110,7 @@ pub fn run_summary<'a>(inputs: &'a Inputs, outcomes: &'a [TaskOutcome], norm: No
     }
     RunSummaryFile {
         postgrasp_version: env!("CARGO_PKG_VERSION"),
-        interrupted: crate::pipeline::interrupt::requested(),
+        interrupted: crate::pipeline::sweep::any_interrupted(outcomes),
         scene: &s.source,
         scene_description: &s.description,
         gravity: inputs.setup.gravity,

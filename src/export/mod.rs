@@ -9,4 +9,6 @@ pub mod json;
 pub mod markdown;
 pub mod plots;
 
-pub use atomic::{fmt_f64, prepare_out_dir, tmp_path, write_atomic, write_bytes, WriteError};
+pub use atomic::{
+    check_output_path, fmt_f64, prepare_out_dir, tmp_path, write_atomic, write_bytes, OutDirLock, WriteError,
+};

@@ -175,15 +175,28 @@ impl RobotTree {
     /// Read and validate a URDF file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|error| Error::Io { path: path.to_path_buf(), error })?;
+        let text = crate::input::read_text_bounded(path, crate::input::MAX_TEXT_FILE_BYTES, false)
+            .map_err(|error| Error::Io { path: path.to_path_buf(), error })?;
         Self::from_urdf_str(&text, &path.display().to_string())
     }
 
     /// Parse and validate URDF text; `source` names it in messages.
     pub fn from_urdf_str(text: &str, source: &str) -> Result<Self> {
+        check_nesting(text, source)?;
         let doc = roxmltree::Document::parse(text).map_err(|e| {
             let pos = e.pos();
-            Error::Xml { path: source.to_string(), line: pos.row, column: pos.col, message: e.to_string() }
+            let at_end = matches!(e, roxmltree::Error::UnexpectedEndOfStream | roxmltree::Error::UnclosedRootNode);
+            let (line, column) = if at_end {
+                // roxmltree reports the end of a truncated file at 1:1: name where the text ends.
+                let last = text.rfind('\n').map_or(0, |i| i + 1);
+                let line = u32::try_from(text.bytes().filter(|&b| b == b'\n').count() + 1).unwrap_or(u32::MAX);
+                (line, u32::try_from(text[last..].chars().count() + 1).unwrap_or(u32::MAX))
+            } else {
+                (pos.row, pos.col)
+            };
+            let message =
+                if at_end { format!("unexpected end of file (is it truncated?): {e}") } else { e.to_string() };
+            Error::Xml { path: source.to_string(), line, column, message }
         })?;
         let root = doc.root_element();
         if root.tag_name().name() != "robot" {
@@ -252,6 +265,41 @@ impl RobotTree {
 /// at every call, which made loading quadratic in the file's size).
 struct LineIndex {
     starts: Vec<usize>,
+}
+
+/// The deepest element nesting a URDF may have. A URDF's own structure is
+/// four levels deep (`robot/link/visual/geometry/box`); roxmltree's tokenizer
+/// recurses once per level and overflows the main thread's stack at about
+/// 16,000, so nesting is bounded before it runs.
+pub const MAX_XML_DEPTH: usize = 256;
+
+/// Refuse elements nested deeper than [`MAX_XML_DEPTH`], by a streaming
+/// (non-recursive) pass of quick-xml in linear time. Syntax errors are left to
+/// roxmltree, which reports them with their position.
+fn check_nesting(text: &str, source: &str) -> Result<()> {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(text);
+    let mut depth = 0usize;
+    loop {
+        match reader.read_event() {
+            Ok(Event::Start(_)) => {
+                depth += 1;
+                if depth > MAX_XML_DEPTH {
+                    let offset = usize::try_from(reader.buffer_position()).unwrap_or(usize::MAX).min(text.len());
+                    let line_start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+                    return Err(Error::Xml {
+                        path: source.to_string(),
+                        line: LineIndex::new(&text[..offset]).line(offset.saturating_sub(1)),
+                        column: u32::try_from(text[line_start..offset].chars().count()).unwrap_or(u32::MAX),
+                        message: format!("elements nested deeper than {MAX_XML_DEPTH} levels"),
+                    });
+                }
+            }
+            Ok(Event::End(_)) => depth = depth.saturating_sub(1),
+            Ok(Event::Eof) | Err(_) => return Ok(()),
+            Ok(_) => {}
+        }
+    }
 }
 
 impl LineIndex {

@@ -27,14 +27,24 @@ pub struct Setup {
     pub q_start: Vec<f64>,
     /// Whether gravity is on (the scene's setting or its override).
     pub gravity: bool,
+    /// The URDF as named and the digest of its text (a shard's input digests include it).
+    pub urdf_digest: (String, u64),
 }
 
 impl Setup {
     /// Load the scene's robot; `gravity` overrides the scene's setting.
     pub fn new(scene: Scene, gravity: Option<bool>) -> Result<Setup, Error> {
-        let tree = match scene.urdf_path() {
-            Some(p) => RobotTree::from_file(p)?,
-            None => RobotTree::from_urdf_str(defaults::BAXTER_URDF, defaults::BAXTER_URDF_SOURCE)?,
+        let (tree, urdf_digest) = match scene.urdf_path() {
+            Some(p) => {
+                let text = crate::input::read_text_bounded(&p, crate::input::MAX_TEXT_FILE_BYTES, false)
+                    .map_err(|error| Error::Io { path: p.clone(), error })?;
+                let name = p.display().to_string();
+                (RobotTree::from_urdf_str(&text, &name)?, (name, super::shard::digest(text.as_bytes())))
+            }
+            None => (
+                RobotTree::from_urdf_str(defaults::BAXTER_URDF, defaults::BAXTER_URDF_SOURCE)?,
+                (defaults::BAXTER_URDF_SOURCE.to_string(), super::shard::digest(defaults::BAXTER_URDF.as_bytes())),
+            ),
         };
         let gravity = gravity.unwrap_or(scene.gravity);
         let base = scene.base_frame.clone().unwrap_or_else(|| tree.links[tree.root].name.clone());
@@ -45,7 +55,7 @@ impl Setup {
         });
         let frame = chain.frame_id(&scene.tool_frame)?;
         let q_start = start_posture(&scene, &chain)?;
-        Ok(Setup { scene, tree, chain, frame, q_start, gravity })
+        Ok(Setup { scene, tree, chain, frame, q_start, gravity, urdf_digest })
     }
 
     /// The object as a payload of the tool frame, its CoM at `tool_from_object`.
@@ -234,7 +244,7 @@ pub fn select_grasps(scene: &Scene, numbers: Option<&[usize]>) -> Result<Vec<Gra
     for &n in list {
         let g = all.iter().find(|g| g.number == n).ok_or_else(|| {
             BadInput(format!(
-                "--grasps: there is no grasp {n}; the scene {} defines grasps 1..{}",
+                "there is no grasp {n}: the scene {} defines grasps 1..{} (grasps count from 1)",
                 scene.source,
                 all.len()
             ))

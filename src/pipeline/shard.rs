@@ -10,6 +10,10 @@
 //! digest of every input file's text, the shard, the total unit count and the
 //! results. Raw results are never normalised: normalising by the maximum over
 //! grasps happens once, at merge.
+//!
+//! CBOR has no checksum of its own, so the file is the CBOR payload followed by
+//! [`TRAILER`] and the payload's SHA-256 (32 bytes); `merge` verifies it before
+//! anything is decoded, so a truncated, bit-flipped or edited shard is refused.
 
 use std::path::{Path, PathBuf};
 
@@ -62,8 +66,39 @@ impl Shard {
     }
 }
 
-/// The format tag of shard files.
-pub const FORMAT: &str = "postgrasp shard 1";
+/// The format tag of shard files (2: a SHA-256 trailer, the URDF among the
+/// inputs, a sweep's per-run files listed with their digests).
+pub const FORMAT: &str = "postgrasp shard 2";
+
+/// The bytes between a shard file's payload and its SHA-256.
+pub const TRAILER: &[u8; 8] = b"PGSHA256";
+
+/// SHA-256 of some bytes, as lower-case hex.
+#[must_use]
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// A shard file's payload after its SHA-256 trailer is verified.
+pub fn read_verified(path: &Path) -> Result<Vec<u8>, BadInput> {
+    use sha2::Digest;
+    crate::input::check_input_file(path, u64::MAX, true)?;
+    let mut bytes = std::fs::read(path).map_err(|e| BadInput(format!("{}: cannot read: {e}", path.display())))?;
+    let n = bytes.len();
+    let ok = n >= TRAILER.len() + 32 && &bytes[n - 32 - TRAILER.len()..n - 32] == TRAILER && {
+        let payload = &bytes[..n - 32 - TRAILER.len()];
+        sha2::Sha256::digest(payload)[..] == bytes[n - 32..]
+    };
+    if !ok {
+        return Err(BadInput(format!(
+            "{}: corrupted, truncated or not a postgrasp shard file (its SHA-256 trailer does not match its contents)",
+            path.display()
+        )));
+    }
+    bytes.truncate(n - 32 - TRAILER.len());
+    Ok(bytes)
+}
 
 /// One shard's file.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -105,6 +140,12 @@ pub fn write_shard<R: Serialize>(out: &Path, file: &ShardFile<R>) -> anyhow::Res
     let path = dir.join(file.shard.file_name(&file.command));
     let mut bytes = Vec::new();
     ciborium::into_writer(file, &mut bytes).map_err(|e| anyhow::anyhow!("encoding {}: {e}", path.display()))?;
+    let digest = {
+        use sha2::Digest;
+        sha2::Sha256::digest(&bytes)
+    };
+    bytes.extend_from_slice(TRAILER);
+    bytes.extend_from_slice(&digest);
     crate::export::write_bytes(&path, &bytes)?;
     Ok(path)
 }
@@ -140,7 +181,7 @@ pub fn command_of(path: &Path) -> anyhow::Result<String> {
         version: String,
         command: String,
     }
-    let bytes = std::fs::read(path).map_err(|e| BadInput(format!("{}: cannot read: {e}", path.display())))?;
+    let bytes = read_verified(path)?;
     let h: Head = ciborium::from_reader(&bytes[..])
         .map_err(|e| BadInput(format!("{}: not a postgrasp shard file ({e})", path.display())))?;
     if h.format != FORMAT {
@@ -158,12 +199,14 @@ pub fn command_of(path: &Path) -> anyhow::Result<String> {
 }
 
 /// Every shard file of the given paths (a file, or a directory whose `shards/`
-/// or itself holds `*.bin` files), sorted by path.
+/// or itself holds `*.bin` files), sorted by path. A file reached twice (the
+/// same argument twice, or a directory and a file in it) is refused: a merge
+/// names each shard once.
 pub fn shard_paths(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
-    let mut out = Vec::new();
+    let mut out: Vec<(PathBuf, PathBuf)> = Vec::new();
     for p in paths {
         if p.is_file() {
-            out.push(p.clone());
+            out.push((p.clone(), p.clone()));
             continue;
         }
         let dir = if p.join("shards").is_dir() { p.join("shards") } else { p.clone() };
@@ -175,11 +218,23 @@ pub fn shard_paths(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
         if found.is_empty() {
             anyhow::bail!(BadInput(format!("{}: no shard files (*.bin) there", dir.display())));
         }
-        out.append(&mut found);
+        out.extend(found.drain(..).map(|f| (f, p.clone())));
     }
-    out.sort();
-    out.dedup();
-    Ok(out)
+    let mut seen: std::collections::BTreeMap<PathBuf, &Path> = std::collections::BTreeMap::new();
+    for (file, via) in &out {
+        let key = std::fs::canonicalize(file).unwrap_or_else(|_| file.clone());
+        if let Some(first) = seen.insert(key, via) {
+            anyhow::bail!(BadInput(format!(
+                "{} is named twice (through {} and {}): name each shard once",
+                file.display(),
+                first.display(),
+                via.display()
+            )));
+        }
+    }
+    let mut files: Vec<PathBuf> = out.into_iter().map(|(f, _)| f).collect();
+    files.sort();
+    Ok(files)
 }
 
 /// A complete split read back: the request, the input digests and every unit's
@@ -200,7 +255,7 @@ pub struct Merged<R> {
 pub fn read_split<R: DeserializeOwned>(paths: &[PathBuf]) -> anyhow::Result<Merged<R>> {
     let mut files: Vec<(PathBuf, ShardFile<R>)> = Vec::with_capacity(paths.len());
     for p in paths {
-        let bytes = std::fs::read(p).map_err(|e| BadInput(format!("{}: cannot read: {e}", p.display())))?;
+        let bytes = read_verified(p)?;
         let f: ShardFile<R> = ciborium::from_reader(&bytes[..])
             .map_err(|e| BadInput(format!("{}: not a readable shard file ({e})", p.display())))?;
         files.push((p.clone(), f));
@@ -222,7 +277,13 @@ pub fn read_split<R: DeserializeOwned>(paths: &[PathBuf]) -> anyhow::Result<Merg
             anyhow::bail!(differs("options"));
         }
         if f.inputs != first.inputs {
-            anyhow::bail!(differs("input files"));
+            let which = f
+                .inputs
+                .iter()
+                .zip(&first.inputs)
+                .find(|(a, b)| a != b)
+                .map_or_else(|| "input files".to_string(), |(a, _)| format!("input files ({} differs)", a.0));
+            anyhow::bail!(differs(&which));
         }
         if f.shard.n != n || f.units != first.units {
             anyhow::bail!(differs("shard counts"));

@@ -41,9 +41,23 @@ fn cell(path: &Path, header: &[String], record: &csv::StringRecord, row: usize, 
     })
 }
 
-impl StateTable {
-    /// Read `path` for the joints `joints` (named in messages as those of `robot`).
-    pub fn read(path: &Path, joints: &[&str], robot: &str) -> Result<StateTable, BadInput> {
+/// A joint-state CSV read in chunks: the header validated once by
+/// [`StateReader::open`], the rows parsed by [`StateReader::next_chunk`], so a
+/// long table streams through `dynamics` in bounded memory.
+pub struct StateReader {
+    path: std::path::PathBuf,
+    reader: csv::Reader<std::fs::File>,
+    header: Vec<String>,
+    state_cols: Vec<usize>,
+    u_cols: Option<Vec<usize>>,
+    n: usize,
+    row: usize,
+}
+
+impl StateReader {
+    /// Open `path` and check its header for the joints `joints` (named in
+    /// messages as those of `robot`).
+    pub fn open(path: &Path, joints: &[&str], robot: &str) -> Result<StateReader, BadInput> {
         let file = path.display();
         let mut reader = csv::ReaderBuilder::new()
             .trim(csv::Trim::All)
@@ -92,19 +106,49 @@ impl StateTable {
                 missing.join(",")
             )));
         }
-        let u_cols: Vec<usize> = if has_u { DIRECTION.iter().map(|c| col[c]).collect() } else { vec![] };
-        let n = joints.len();
-        let mut table =
-            StateTable { header, records: Vec::new(), states: Vec::new(), directions: has_u.then(Vec::new) };
-        for (k, record) in reader.records().enumerate() {
-            let row = k + 2; // 1-based, after the header line
-            let record = record.map_err(|e| BadInput(format!("{file}: row {row}: {e}")))?;
+        let u_cols = has_u.then(|| DIRECTION.iter().map(|c| col[c]).collect());
+        Ok(StateReader { path: path.to_path_buf(), reader, header, state_cols, u_cols, n: joints.len(), row: 1 })
+    }
+
+    /// The header as read.
+    #[must_use]
+    pub fn header(&self) -> &[String] {
+        &self.header
+    }
+
+    /// Whether the table has a direction (`ux..wz`).
+    #[must_use]
+    pub fn has_direction(&self) -> bool {
+        self.u_cols.is_some()
+    }
+
+    /// The next at most `max_rows` rows (none at the end of the file).
+    pub fn next_chunk(&mut self, max_rows: usize) -> Result<StateTable, BadInput> {
+        let (path, n) = (self.path.as_path(), self.n);
+        let file = path.display();
+        let mut table = StateTable {
+            header: self.header.clone(),
+            records: Vec::new(),
+            states: Vec::new(),
+            directions: self.u_cols.as_ref().map(|_| Vec::new()),
+        };
+        let mut record = csv::StringRecord::new();
+        while table.states.len() < max_rows {
+            let more = self
+                .reader
+                .read_record(&mut record)
+                .map_err(|e| BadInput(format!("{file}: row {}: {e}", self.row + 1)))?;
+            if !more {
+                break;
+            }
+            self.row += 1;
+            let row = self.row; // 1-based, the header is row 1
             let vals: Vec<f64> =
-                state_cols.iter().map(|&i| cell(path, &table.header, &record, row, i)).collect::<Result<_, _>>()?;
+                self.state_cols.iter().map(|&i| cell(path, &self.header, &record, row, i)).collect::<Result<_, _>>()?;
             table.states.push([vals[..n].to_vec(), vals[n..2 * n].to_vec(), vals[2 * n..].to_vec()]);
-            if let Some(dirs) = table.directions.as_mut() {
+            if let (Some(dirs), Some(u_cols)) = (table.directions.as_mut(), &self.u_cols) {
                 let u: Vec<f64> =
-                    u_cols.iter().map(|&i| cell(path, &table.header, &record, row, i)).collect::<Result<_, _>>()?;
+                    u_cols.iter().map(|&i| cell(path, &self.header, &record, row, i)).collect::<Result<_, _>>()?;
                 let u = Vector6::from_column_slice(&u);
                 if u.norm() == 0.0 {
                     return Err(BadInput(format!("{file}: row {row}: direction (ux..wz) is zero")));
@@ -117,13 +161,30 @@ impl StateTable {
     }
 }
 
-/// The analytic core at every row: the computed columns' names and, per row,
-/// their values: `tau_<joint>`, `g_<joint>`, the frame pose `x,y,z,qx,qy,qz,qw`
-/// (base frame, `qw >= 0`), `M_<r>_<c>`, `J_<r>_<c>` (LOCAL_WORLD_ALIGNED) and,
-/// with a direction, `tov_a2`, `effort` and `effective_mass`.
+/// The data rows of a CSV file, counted without keeping them (for the size
+/// check before any work). A malformed row is left to the reader's own error.
+pub fn count_rows(path: &Path) -> Result<u64, BadInput> {
+    let mut reader = csv::ReaderBuilder::new()
+        .from_path(path)
+        .map_err(|e| BadInput(format!("{}: cannot read: {e}", path.display())))?;
+    let mut record = csv::ByteRecord::new();
+    let mut rows = 0u64;
+    while reader.read_byte_record(&mut record).unwrap_or(false) {
+        rows += 1;
+    }
+    Ok(rows)
+}
+
+impl StateTable {
+    /// Read all of `path` for the joints `joints` (named in messages as those of `robot`).
+    pub fn read(path: &Path, joints: &[&str], robot: &str) -> Result<StateTable, BadInput> {
+        StateReader::open(path, joints, robot)?.next_chunk(usize::MAX)
+    }
+}
+
+/// The computed columns of [`dynamics_table`] for `joints`, with or without a direction.
 #[must_use]
-pub fn dynamics_table(chain: &Chain, frame: usize, table: &StateTable) -> (Vec<String>, Vec<Vec<f64>>) {
-    let joints = chain.joint_names();
+pub fn dynamics_columns(joints: &[&str], direction: bool) -> Vec<String> {
     let n = joints.len();
     let mut header = Vec::new();
     for prefix in ["tau_", "g_"] {
@@ -132,9 +193,28 @@ pub fn dynamics_table(chain: &Chain, frame: usize, table: &StateTable) -> (Vec<S
     header.extend(["x", "y", "z", "qx", "qy", "qz", "qw"].map(String::from));
     header.extend((0..n).flat_map(|r| (0..n).map(move |c| format!("M_{r}_{c}"))));
     header.extend((0..6).flat_map(|r| (0..n).map(move |c| format!("J_{r}_{c}"))));
-    if table.directions.is_some() {
+    if direction {
         header.extend(["tov_a2", "effort", "effective_mass"].map(String::from));
     }
+    header
+}
+
+/// How many computed columns [`dynamics_columns`] has, without building them.
+#[must_use]
+pub fn dynamics_column_count(n: usize, direction: bool) -> u64 {
+    let n = n as u64;
+    2 * n + 7 + n * n + 6 * n + if direction { 3 } else { 0 }
+}
+
+/// The analytic core at every row: the computed columns' names and, per row,
+/// their values: `tau_<joint>`, `g_<joint>`, the frame pose `x,y,z,qx,qy,qz,qw`
+/// (base frame, `qw >= 0`), `M_<r>_<c>`, `J_<r>_<c>` (LOCAL_WORLD_ALIGNED) and,
+/// with a direction, `tov_a2`, `effort` and `effective_mass`.
+#[must_use]
+pub fn dynamics_table(chain: &Chain, frame: usize, table: &StateTable) -> (Vec<String>, Vec<Vec<f64>>) {
+    let joints = chain.joint_names();
+    let n = joints.len();
+    let header = dynamics_columns(&joints, table.directions.is_some());
     let mut data = Data::new(chain);
     let mut rows = Vec::with_capacity(table.states.len());
     for (k, [q, v, a]) in table.states.iter().enumerate() {

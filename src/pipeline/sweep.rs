@@ -19,6 +19,15 @@ pub struct TaskOutcome<'a> {
     pub selection: Selection,
 }
 
+/// Whether a run of `outcomes` was stopped by Ctrl-C or SIGTERM. This, not the
+/// signal itself, is what the summaries, the report and the exit code say: a
+/// signal that arrives after the last run has finished changes nothing (the
+/// outputs are complete, the exit code is 0).
+#[must_use]
+pub fn any_interrupted(outcomes: &[TaskOutcome]) -> bool {
+    outcomes.iter().flat_map(|o| &o.runs).any(|r| r.status == RunStatus::Interrupted)
+}
+
 /// The objective values of a run that succeeded, by `norm`.
 #[must_use]
 pub fn objectives(r: &RunResult, norm: Norm) -> Option<Objectives> {

@@ -205,6 +205,13 @@ fn unit_quaternion(q: [f64; 4]) -> Result<UnitQuaternion<f64>, String> {
     Ok(UnitQuaternion::from_quaternion(raw))
 }
 
+/// A candidate file's text, read within the bound of [`load_candidate_file`].
+pub fn read_candidate_text(path: &Path, limits: &Limits) -> Result<String, Error> {
+    let cap = limits.candidates.saturating_mul(CANDIDATE_BYTES_PER_ROW);
+    crate::input::read_text_bounded(path, cap, limits.allow_large)
+        .map_err(|error| Error::Io { path: path.to_path_buf(), error })
+}
+
 fn pose_of(position: [f64; 3], rotation: Rotation3<f64>) -> Result<Pose, String> {
     if let Some(x) = position.iter().find(|x| !x.is_finite()) {
         return Err(format!("position component {x} is not a finite number"));
@@ -212,10 +219,15 @@ fn pose_of(position: [f64; 3], rotation: Rotation3<f64>) -> Result<Pose, String>
     Ok(Pose::from_parts(Translation3::from(Vector3::from(position)), rotation))
 }
 
+/// Bytes a candidate file may hold per allowed row ([`Limits::candidates`]):
+/// a row of a CSV is about 100 bytes, of a pretty-printed JSON about 300.
+pub const CANDIDATE_BYTES_PER_ROW: u64 = 1024;
+
 /// Load a candidate file (`.csv` or `.json`, see the module docs), with at most
-/// `limits.candidates` rows.
+/// `limits.candidates` rows; a file over `limits.candidates` x
+/// [`CANDIDATE_BYTES_PER_ROW`] bytes is refused before it is read.
 pub fn load_candidate_file(path: &Path, pregrasp_distance: f64, limits: &Limits) -> Result<Vec<Grasp>, Error> {
-    let text = std::fs::read_to_string(path).map_err(|error| Error::Io { path: path.to_path_buf(), error })?;
+    let text = read_candidate_text(path, limits)?;
     let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
     let grasps = if is_json {
         parse_json(path, &text, pregrasp_distance, limits)?
@@ -224,6 +236,16 @@ pub fn load_candidate_file(path: &Path, pregrasp_distance: f64, limits: &Limits)
     };
     if grasps.is_empty() {
         return Err(row_err(path, "grasps", "the file holds no candidates".into()));
+    }
+    let mut seen: std::collections::HashMap<&str, usize> = std::collections::HashMap::new();
+    for (i, g) in grasps.iter().enumerate() {
+        if let Some(first) = seen.insert(g.label.as_str(), i + 1) {
+            return Err(row_err(
+                path,
+                &format!("row {}", i + 1),
+                format!("id '{}' is the id of row {first} too: ids name one candidate each", g.label),
+            ));
+        }
     }
     Ok(grasps)
 }
@@ -276,6 +298,9 @@ fn parse_json(path: &Path, text: &str, pregrasp: f64, limits: &Limits) -> Result
 fn parse_csv(path: &Path, text: &str, pregrasp: f64, limits: &Limits) -> Result<Vec<Grasp>, Error> {
     let mut rd = csv::ReaderBuilder::new().trim(csv::Trim::All).comment(Some(b'#')).from_reader(text.as_bytes());
     let header = rd.headers().map_err(|e| row_err(path, "header", e.to_string()))?.clone();
+    if let Some((i, h)) = header.iter().enumerate().find(|(i, h)| header.iter().take(*i).any(|x| x == *h)) {
+        return Err(row_err(path, "header", format!("column '{h}' appears twice (column {})", i + 1)));
+    }
     let col = |name: &str| header.iter().position(|h| h == name);
     let need = ["x", "y", "z", "qx", "qy", "qz", "qw"];
     let mut idx = [0usize; 7];

@@ -24,6 +24,11 @@ pub struct Limits {
     pub samples: u64,
     /// RK4 substeps between two waypoints (`[ik] substeps`); default 1000.
     pub substeps: u64,
+    /// Cells of a `dynamics` output (rows x columns, the columns growing with
+    /// n² for M); default 2·10⁷ (about 400 MB of CSV).
+    pub dynamics_cells: u64,
+    /// Bytes of a `dynamics` input; default 1 GiB.
+    pub state_file_bytes: u64,
     /// Lift every limit (`--allow-large`): sizes over a limit are reported, not refused.
     pub allow_large: bool,
 }
@@ -38,6 +43,8 @@ impl Default for Limits {
             ik_iterations: 10_000_000,
             samples: 10_000_000,
             substeps: 1_000,
+            dynamics_cells: 20_000_000,
+            state_file_bytes: 1 << 30,
             allow_large: false,
         }
     }

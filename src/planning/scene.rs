@@ -264,7 +264,8 @@ impl Scene {
 
     /// [`Scene::from_file`] with `limits` on the sizes the scene controls.
     pub fn from_file_with(path: &Path, limits: &Limits) -> Result<Scene, Error> {
-        let text = std::fs::read_to_string(path).map_err(|error| Error::Io { path: path.to_path_buf(), error })?;
+        let text = crate::input::read_text_bounded(path, crate::input::MAX_TEXT_FILE_BYTES, false)
+            .map_err(|error| Error::Io { path: path.to_path_buf(), error })?;
         let dir = path.parent().map(|p| if p.as_os_str().is_empty() { PathBuf::from(".") } else { p.to_path_buf() });
         Scene::from_toml_with(&text, &path.display().to_string(), dir, limits)
     }
@@ -391,6 +392,25 @@ fn object(o: &ObjectFile, table: &Table, source: &str) -> Result<ObjectSpec, Err
             ),
         ));
     }
+    // The CoM above the table's top, else the object would fall off its edge.
+    let com = base_from_object.translation.vector;
+    let off = |c: f64, centre: f64, size: f64| ((c - centre).abs() - size / 2.0).max(0.0);
+    let (dx, dy) = (off(com.x, table.position.x, table.size.x), off(com.y, table.position.y, table.size.y));
+    if dx > 0.0 || dy > 0.0 {
+        return Err(bad(
+            "object.position",
+            format!(
+                "the object's centre ({:.6}, {:.6}) m is {:.6} m beyond the table's edge (its top spans x {:.6}..{:.6}, y {:.6}..{:.6} m): it must stand on the table",
+                com.x,
+                com.y,
+                dx.hypot(dy),
+                table.position.x - table.size.x / 2.0,
+                table.position.x + table.size.x / 2.0,
+                table.position.y - table.size.y / 2.0,
+                table.position.y + table.size.y / 2.0
+            ),
+        ));
+    }
     Ok(object)
 }
 
@@ -438,7 +458,7 @@ fn settings(f: &SceneFile, limits: &Limits, source: &str) -> Result<(), Error> {
     let budget = f.ik.max_iterations as f64 * (1.0 + f.ik.restarts as f64);
     limits
         .check("ik.max_iterations x (1 + ik.restarts)", "IK iterations per pose", budget, limits.ik_iterations)
-        .map_err(|r| bad("ik.max_iterations", r))?;
+        .map_err(|r| bad("ik.max_iterations x (1 + ik.restarts)", r))?;
     limits
         .check("ik.substeps", "RK4 substeps per waypoint", f.ik.substeps as f64, limits.substeps)
         .map_err(|r| bad("ik.substeps", r))?;

@@ -131,7 +131,8 @@ impl Task {
 
     /// Read a task file; its stem is the task's name.
     pub fn from_file(path: &std::path::Path) -> Result<Task, Error> {
-        let text = std::fs::read_to_string(path).map_err(|error| Error::Io { path: path.to_path_buf(), error })?;
+        let text = crate::input::read_text_bounded(path, crate::input::MAX_TEXT_FILE_BYTES, false)
+            .map_err(|error| Error::Io { path: path.to_path_buf(), error })?;
         let name = path.file_stem().map_or_else(|| "task".to_string(), |s| s.to_string_lossy().into_owned());
         Task::from_toml(&text, &name, &path.display().to_string())
     }

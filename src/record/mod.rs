@@ -259,7 +259,7 @@ pub fn layout_json(tree: &RobotTree, chain: &Chain, table_top: f64, target: [f64
     serde_json::to_string_pretty(&value).unwrap_or_default() + "\n"
 }
 
-/// Write `run` as an MCAP file at `path` (via `<path>.tmp`, renamed when complete).
+/// Write `run` as an MCAP file at `path` (via [`crate::export::tmp_path`], renamed when complete).
 pub fn write_recording(path: &Path, inputs: &RecordingInputs, run: &SimResult) -> Result<(), RecordError> {
     let tmp = crate::export::tmp_path(path);
     let err = |m: String| RecordError { path: path.display().to_string(), message: m };
