@@ -209,6 +209,27 @@ pub struct RunSelection {
     large: Large,
 }
 
+/// `--check`, `--checks FILE`.
+#[derive(Args, Debug, Clone)]
+pub struct CheckArgs {
+    /// Evaluate the scene's [checks] gates after the runs; exit 1 when one fails; writes report/checks.json and report/junit.xml.
+    #[arg(long)]
+    check: bool,
+    /// Take the gates from this TOML file's [checks] table instead of the scene's; implies --check.
+    #[arg(long, value_name = "FILE")]
+    checks: Option<PathBuf>,
+}
+
+impl CheckArgs {
+    fn source(self) -> Option<crate::commands::GateSource> {
+        match (self.check, self.checks) {
+            (_, Some(p)) => Some(crate::commands::GateSource::File(p)),
+            (true, None) => Some(crate::commands::GateSource::Scene),
+            (false, None) => None,
+        }
+    }
+}
+
 /// `--allow-large`.
 #[derive(Args, Debug, Clone, Copy)]
 pub struct Large {
@@ -240,6 +261,8 @@ pub struct EvaluateArgs {
     /// Output format on stdout.
     #[arg(long, value_enum, default_value = "text")]
     format: Format,
+    #[command(flatten)]
+    gates: CheckArgs,
 }
 
 /// `postgrasp reach`.
@@ -356,6 +379,8 @@ pub struct SweepArgs {
     /// Run only the K-th of N slices of the (task, grasp) runs (K from 1) and write a shard file for `merge`.
     #[arg(long)]
     shard: Option<crate::pipeline::shard::Shard>,
+    #[command(flatten)]
+    gates: CheckArgs,
 }
 
 /// The metric scalar the comparison uses.
@@ -500,6 +525,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             },
             quiet: a.quiet,
             json: a.format == Format::Json,
+            check: a.gates.source(),
         })?,
         Command::Reach(a) => reach::run(&reach::ReachOptions {
             scene: a.scene,
@@ -574,6 +600,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
                 out: a.out,
                 quiet: a.quiet,
                 shard: a.shard,
+                check: a.gates.source(),
             })?
         }
     }

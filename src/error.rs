@@ -142,3 +142,8 @@ pub struct BadInput(pub String);
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]
 pub struct Interrupted(pub String);
+
+/// A `--check` gate failed (exit code 1); the message counts the failures.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct GatesFailed(pub String);

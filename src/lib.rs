@@ -29,6 +29,7 @@ pub mod dynamics;
 pub mod engine;
 pub mod error;
 pub mod export;
+pub mod gates;
 pub mod input;
 pub mod kinematics;
 pub mod metrics;

@@ -26,11 +26,14 @@ pub struct EvaluateOptions {
     pub quiet: bool,
     /// Print the summary as JSON on stdout.
     pub json: bool,
+    /// Evaluate regression gates (`--check`): exit 1 when one fails.
+    pub check: Option<super::GateSource>,
 }
 
 /// Run `evaluate`.
 pub fn run(opts: &EvaluateOptions) -> anyhow::Result<()> {
     let inputs = Inputs::load(&opts.inputs)?;
+    let gates = opts.check.as_ref().map(|c| super::gate_spec(c, &inputs)).transpose()?;
     let _lock = prepare_out_dir(&opts.out, &["report", "waypoints"])?;
     let total = (inputs.tasks.len() * inputs.grasps.len()) as u64;
     let pb = progress_bar(total, opts.quiet || opts.json, "evaluating");
@@ -41,14 +44,14 @@ pub fn run(opts: &EvaluateOptions) -> anyhow::Result<()> {
         Ok(())
     })?;
     pb.finish_and_clear();
-    write_evaluation(&inputs, &outcomes, opts.norm, &opts.out)?;
     let interrupted = crate::pipeline::sweep::any_interrupted(&outcomes);
+    write_evaluation(&inputs, &outcomes, opts.norm, &opts.out, interrupted)?;
     let md = markdown::evaluation_report(&inputs, &outcomes, opts.norm, interrupted);
     let report_md = opts.out.join("report").join("report.md");
     write_bytes(&report_md, md.as_bytes())?;
     let mut stdout = std::io::stdout().lock();
     if opts.json {
-        serde_json::to_writer_pretty(&mut stdout, &json::run_summary(&inputs, &outcomes, opts.norm))?;
+        serde_json::to_writer_pretty(&mut stdout, &json::run_summary(&inputs, &outcomes, opts.norm, interrupted))?;
         writeln!(stdout)?;
     } else if !opts.quiet {
         write!(stdout, "{}", markdown::tables(&inputs, &outcomes, opts.norm))?;
@@ -62,6 +65,10 @@ pub fn run(opts: &EvaluateOptions) -> anyhow::Result<()> {
             runs.count(),
             opts.out.join("report").join("summary.json").display()
         )));
+    }
+    if let Some((spec, source)) = gates {
+        let report = crate::gates::evaluate(&spec, "evaluate", &source, &inputs, &outcomes, None);
+        super::finish_gates(&report, &opts.out, opts.quiet || opts.json)?;
     }
     Ok(())
 }
@@ -77,15 +84,18 @@ pub(crate) fn write_waypoints(out: &Path, joints: &[&str], task: &Task, run: &Ru
 
 /// The outputs of an evaluation beside the waypoint CSVs (written as each run
 /// finishes) and report.md: the run summary (JSON and CSV) and the figures of every task.
+/// `interrupted` is what summary.json says: a run of the set was stopped.
 pub(crate) fn write_evaluation(
     inputs: &Inputs,
     outcomes: &[TaskOutcome],
     norm: Norm,
     out: &Path,
+    interrupted: bool,
 ) -> anyhow::Result<()> {
     let joints = inputs.setup.chain.joint_names();
     let report = out.join("report");
-    write_bytes(&report.join("summary.json"), json::to_pretty(&json::run_summary(inputs, outcomes, norm))?.as_bytes())?;
+    let summary = json::run_summary(inputs, outcomes, norm, interrupted);
+    write_bytes(&report.join("summary.json"), json::to_pretty(&summary)?.as_bytes())?;
     write_atomic(&report.join("summary.csv"), |w| csv::run_summary(w, outcomes, &joints))?;
     // Each task's figures are independent files: drawn in parallel.
     outcomes.par_iter().try_for_each(|o| -> anyhow::Result<()> {

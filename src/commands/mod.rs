@@ -33,3 +33,66 @@ pub fn write_figure(dir: &Path, stem: &str, fig: &Figure) -> Result<(), WriteErr
     write_bytes(&dir.join(format!("{stem}.svg")), fig.svg.as_bytes())?;
     write_bytes(&dir.join(format!("{stem}.png")), &fig.png)
 }
+
+/// Where `--check` takes its gates from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum GateSource {
+    /// The scene's `[checks]`.
+    Scene,
+    /// A `--checks FILE` with a `[checks]` table.
+    File(std::path::PathBuf),
+}
+
+/// The gates of `source` for `inputs`, validated against the run set before
+/// anything runs; none at all is bad input (`--check` with nothing to check).
+pub fn gate_spec(
+    source: &GateSource,
+    inputs: &crate::pipeline::Inputs,
+) -> Result<(crate::planning::checks::ChecksSpec, String), crate::error::BadInput> {
+    let (spec, name) = match source {
+        GateSource::Scene => (inputs.setup.scene.checks.clone(), inputs.setup.scene.source.clone()),
+        GateSource::File(p) => (crate::planning::checks::ChecksSpec::from_file(p)?, p.display().to_string()),
+    };
+    if spec.is_empty() {
+        return Err(crate::error::BadInput(format!(
+            "--check: {name} has no [checks] gates (docs/checks.md#regression-gates-for-your-own-setup)"
+        )));
+    }
+    crate::gates::validate(&spec, inputs, &name)?;
+    Ok((spec, name))
+}
+
+/// Write `report/checks.json` and `report/junit.xml`, print one line per
+/// failed gate, and fail (exit 1) when any did.
+pub fn finish_gates(report: &crate::gates::GateReport, out: &Path, quiet: bool) -> anyhow::Result<()> {
+    let dir = out.join("report");
+    let json = serde_json::to_string_pretty(report)? + "\n";
+    write_bytes(&dir.join("checks.json"), json.as_bytes())?;
+    write_bytes(&dir.join("junit.xml"), crate::gates::junit_xml(report).as_bytes())?;
+    for g in report.gates.iter().filter(|g| !g.passed) {
+        eprintln!("postgrasp: check failed: {}", g.line());
+    }
+    if !report.not_applied.is_empty() && !quiet {
+        println!(
+            "checks: {} gates name runs outside this run set: {}",
+            report.not_applied.len(),
+            report.not_applied.join(", ")
+        );
+    }
+    if !quiet {
+        println!(
+            "checks ({}): {} of {} gates hold; wrote {}",
+            report.source,
+            report.tests - report.failures,
+            report.tests,
+            dir.join("junit.xml").display()
+        );
+    }
+    if report.failures > 0 {
+        anyhow::bail!(crate::error::GatesFailed(format!(
+            "{} of {} checks failed (report/checks.json lists every gate)",
+            report.failures, report.tests
+        )));
+    }
+    Ok(())
+}

@@ -65,47 +65,56 @@ pub fn scan(args: &ReachOptions) -> anyhow::Result<(Vec<ReachCell>, String)> {
     let inputs = Inputs::load(&spec)?;
     let centre = inputs.setup.scene.object.base_from_object.translation.vector;
     let n = (args.span / args.step + 1e-9).floor() as i64;
-    let offsets: Vec<f64> = (-n..=n).map(|k| k as f64 * args.step).collect();
-    let cells: Vec<(f64, f64)> =
-        offsets.iter().flat_map(|&dx| offsets.iter().map(move |&dy| (centre.x + dx, centre.y + dy))).collect();
-    let pb = progress_bar(cells.len() as u64, args.quiet, "scanning");
-    let results: Vec<ReachCell> = cells
-        .par_iter()
-        .map(|&(x, y)| -> anyhow::Result<ReachCell> {
-            let mut setup = inputs.setup.clone();
-            setup.scene.object.base_from_object.translation.vector.x = x;
-            setup.scene.object.base_from_object.translation.vector.y = y;
-            let mut cell = ReachCell {
-                x,
-                y,
-                worst_margin: f64::INFINITY,
-                limiting_joint: String::new(),
-                failed_runs: 0,
-                interrupted: false,
-            };
-            for task in &inputs.tasks {
-                for g in &inputs.grasps {
-                    let r = evaluate_run_with(&setup, task, g, Detail::Summary)?;
-                    match (&r.status, &r.metrics) {
-                        (RunStatus::Interrupted, _) => cell.interrupted = true,
-                        (RunStatus::Ok, Some(m)) => {
-                            if m.min_limit_margin < cell.worst_margin {
-                                cell.worst_margin = m.min_limit_margin;
-                                cell.limiting_joint = m.min_limit_margin_joint.clone();
+    // The grid streams row by row (x fixed, every y in parallel): memory grows
+    // with the positions scanned, never with the grid's size up front.
+    let side_cells = 2 * n + 1;
+    let pb = progress_bar((side_cells * side_cells) as u64, args.quiet, "scanning");
+    let mut results: Vec<ReachCell> = Vec::new();
+    for kx in -n..=n {
+        if crate::pipeline::interrupt::requested() {
+            break;
+        }
+        let x = centre.x + kx as f64 * args.step;
+        let row: Vec<ReachCell> = (-n..=n)
+            .into_par_iter()
+            .map(|ky| -> anyhow::Result<ReachCell> {
+                let y = centre.y + ky as f64 * args.step;
+                let mut setup = inputs.setup.clone();
+                setup.scene.object.base_from_object.translation.vector.x = x;
+                setup.scene.object.base_from_object.translation.vector.y = y;
+                let mut cell = ReachCell {
+                    x,
+                    y,
+                    worst_margin: f64::INFINITY,
+                    limiting_joint: String::new(),
+                    failed_runs: 0,
+                    interrupted: false,
+                };
+                for task in &inputs.tasks {
+                    for g in &inputs.grasps {
+                        let r = evaluate_run_with(&setup, task, g, Detail::Summary)?;
+                        match (&r.status, &r.metrics) {
+                            (RunStatus::Interrupted, _) => cell.interrupted = true,
+                            (RunStatus::Ok, Some(m)) => {
+                                if m.min_limit_margin < cell.worst_margin {
+                                    cell.worst_margin = m.min_limit_margin;
+                                    cell.limiting_joint = m.min_limit_margin_joint.clone();
+                                }
                             }
-                        }
-                        _ => {
-                            cell.failed_runs += 1;
-                            cell.worst_margin = f64::NEG_INFINITY;
-                            cell.limiting_joint = r.status.label().to_string();
+                            _ => {
+                                cell.failed_runs += 1;
+                                cell.worst_margin = f64::NEG_INFINITY;
+                                cell.limiting_joint = r.status.label().to_string();
+                            }
                         }
                     }
                 }
-            }
-            pb.inc(1);
-            Ok(cell)
-        })
-        .collect::<anyhow::Result<_>>()?;
+                pb.inc(1);
+                Ok(cell)
+            })
+            .collect::<anyhow::Result<_>>()?;
+        results.extend(row);
+    }
     pb.finish_and_clear();
     let runs = inputs.tasks.len() * inputs.grasps.len();
     let mut s = String::new();
@@ -155,11 +164,12 @@ pub fn scan(args: &ReachOptions) -> anyhow::Result<(Vec<ReachCell>, String)> {
 /// Run `reach`.
 pub fn run(args: &ReachOptions) -> anyhow::Result<()> {
     let (cells, text) = scan(args)?;
-    if crate::pipeline::interrupt::requested() {
+    let n = (args.span / args.step + 1e-9).floor() as usize;
+    let total = (2 * n + 1) * (2 * n + 1);
+    if cells.len() < total || cells.iter().any(|c| c.interrupted) {
         let done = cells.iter().filter(|c| !c.interrupted).count();
         anyhow::bail!(Interrupted(format!(
-            "reach interrupted: {done} of {} positions were scanned; no table printed",
-            cells.len()
+            "reach interrupted: {done} of {total} positions were scanned; no table printed"
         )));
     }
     print!("{text}");

@@ -65,6 +65,8 @@ pub struct SweepOptions {
     pub quiet: bool,
     /// Run only this slice of the (task, grasp) runs and write a shard file.
     pub shard: Option<Shard>,
+    /// Evaluate regression gates (`--check`): exit 1 when one fails.
+    pub check: Option<super::GateSource>,
 }
 
 /// What to write for each simulated run.
@@ -236,6 +238,10 @@ fn run_files(request: &SweepRequest, inputs: &Inputs, unit: usize) -> Vec<PathBu
 pub fn run(opts: &SweepOptions) -> anyhow::Result<()> {
     let r = &opts.request;
     let (inputs, digests) = load(r)?;
+    if opts.check.is_some() && opts.shard.is_some() {
+        anyhow::bail!(BadInput("--check applies to a whole run set: check the merged result, not a shard".into()));
+    }
+    let gates = opts.check.as_ref().map(|c| super::gate_spec(c, &inputs)).transpose()?;
     let mut subs = vec!["report", "waypoints"];
     if r.step_logs {
         subs.push("sim");
@@ -272,7 +278,7 @@ pub fn run(opts: &SweepOptions) -> anyhow::Result<()> {
         }
         return Ok(());
     }
-    finish(&inputs, runs, simulated, &opts.out, opts.quiet)
+    finish(&inputs, runs, simulated, &opts.out, opts.quiet, gates.as_ref())
 }
 
 /// Merge a split of `sweep` shards into `out`: each run's files copied from the
@@ -323,7 +329,7 @@ pub fn merge(paths: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
         }
     }
     let (runs, simulated) = merged.results.into_iter().map(|u| (u.run, u.simulated)).unzip();
-    finish(&inputs, runs, simulated, out, quiet)
+    finish(&inputs, runs, simulated, out, quiet, None)
 }
 
 /// The summaries, report, figures and layout from every run (in pair order).
@@ -333,13 +339,14 @@ fn finish(
     simulated: Vec<Simulated>,
     out: &Path,
     quiet: bool,
+    gates: Option<&(crate::planning::checks::ChecksSpec, String)>,
 ) -> anyhow::Result<()> {
     write_layout(inputs, &simulated, out)?;
     let outcomes = outcomes(inputs, runs, Norm::Integral);
     let (summaries, traces) = split(simulated);
-    write_evaluation(inputs, &outcomes, Norm::Integral, out)?;
     let interrupted = crate::pipeline::sweep::any_interrupted(&outcomes)
         || summaries.iter().any(|s| s.status == SimStatus::Interrupted);
+    write_evaluation(inputs, &outcomes, Norm::Integral, out, interrupted)?;
     let mut md = markdown::evaluation_report(inputs, &outcomes, Norm::Integral, interrupted);
     md.push_str(&write_simulation_report(inputs, &summaries, &traces, out)?);
     let report = out.join("report").join("report.md");
@@ -363,6 +370,10 @@ fn finish(
             summaries.len(),
             out.join("report").display()
         )));
+    }
+    if let Some((spec, source)) = gates {
+        let report = crate::gates::evaluate(spec, "sweep", source, inputs, &outcomes, Some(&summaries));
+        super::finish_gates(&report, out, quiet)?;
     }
     Ok(())
 }

@@ -86,7 +86,12 @@ pub struct RunSummaryFile<'a> {
 
 /// The JSON view of an evaluation (`report/summary.json`).
 #[must_use]
-pub fn run_summary<'a>(inputs: &'a Inputs, outcomes: &'a [TaskOutcome], norm: Norm) -> RunSummaryFile<'a> {
+pub fn run_summary<'a>(
+    inputs: &'a Inputs,
+    outcomes: &'a [TaskOutcome],
+    norm: Norm,
+    interrupted: bool,
+) -> RunSummaryFile<'a> {
     let s = &inputs.setup.scene;
     let joints = inputs.setup.chain.joint_names();
     let mut counts = std::collections::BTreeMap::new();
@@ -110,7 +115,7 @@ pub fn run_summary<'a>(inputs: &'a Inputs, outcomes: &'a [TaskOutcome], norm: No
     }
     RunSummaryFile {
         postgrasp_version: env!("CARGO_PKG_VERSION"),
-        interrupted: crate::pipeline::sweep::any_interrupted(outcomes),
+        interrupted,
         scene: &s.source,
         scene_description: &s.description,
         gravity: inputs.setup.gravity,

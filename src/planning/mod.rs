@@ -2,6 +2,7 @@
 //! object's path), time laws, and the sampled grasp-frame trajectory.
 
 pub mod candidates;
+pub mod checks;
 pub mod defaults;
 pub mod grasp;
 pub mod gripper;

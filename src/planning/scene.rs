@@ -34,6 +34,8 @@ struct SceneFile {
     grasp_space: crate::planning::GraspSpace,
     #[serde(default)]
     safety: Safety,
+    #[serde(default)]
+    checks: crate::planning::checks::ChecksSpec,
 }
 
 /// `[safety]`: the body regions the permissible speed near people is computed
@@ -249,6 +251,8 @@ pub struct Scene {
     pub grasp_space: crate::planning::GraspSpace,
     /// `[safety]`.
     pub safety: Safety,
+    /// `[checks]`: regression gates for `--check` (none by default).
+    pub checks: crate::planning::checks::ChecksSpec,
 }
 
 impl Scene {
@@ -279,6 +283,11 @@ impl Scene {
         let object = object(&f.object, &table, source)?;
         let grasps = grasps(&f.grasps, &object, limits, source)?;
         settings(&f, limits, source)?;
+        f.checks.validate(source).map_err(|e| Error::InvalidField {
+            path: source.to_string(),
+            field: "checks".into(),
+            reason: e.0.trim_start_matches(&format!("{source}: ")).to_string(),
+        })?;
         Ok(Scene {
             source: source.to_string(),
             source_text: text.to_string(),
@@ -301,6 +310,7 @@ impl Scene {
             gripper: f.gripper,
             grasp_space: f.grasp_space,
             safety: f.safety,
+            checks: f.checks,
         })
     }
 
