@@ -55,11 +55,7 @@ fn bad_urdfs_are_rejected_by_the_binary() {
             assert!(stderr.contains(e.as_str()), "{path}: stderr lacks '{e}': {stderr}");
         }
         assert!(!out.exists(), "{path}: left an output file");
-        let left: Vec<_> = std::fs::read_dir(dir.path())
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
-            .filter(|n| n.ends_with(".tmp"))
-            .collect();
+        let left = common::tmp_files(dir.path());
         assert!(left.is_empty(), "{path}: temp files left: {left:?}");
     }
 }

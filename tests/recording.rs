@@ -151,11 +151,7 @@ fn recording_round_trip() {
 fn round_trip(scene: &str, urdf: &str) {
     let dir = tempfile::tempdir().unwrap();
     let (setup, _task, run, analytic, path) = record_at(dir.path(), "task3_g04.mcap", 1e-3, scene);
-    let left: Vec<_> = std::fs::read_dir(dir.path())
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
-        .filter(|n| n.ends_with(".tmp"))
-        .collect();
+    let left = common::tmp_files(dir.path());
     assert!(left.is_empty(), "temp files left: {left:?}");
     let bytes = std::fs::read(&path).unwrap();
     let summary = mcap::Summary::read(&bytes).unwrap().expect("summary section");

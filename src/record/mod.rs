@@ -263,6 +263,7 @@ pub fn layout_json(tree: &RobotTree, chain: &Chain, table_top: f64, target: [f64
 pub fn write_recording(path: &Path, inputs: &RecordingInputs, run: &SimResult) -> Result<(), RecordError> {
     let tmp = crate::export::tmp_path(path);
     let err = |m: String| RecordError { path: path.display().to_string(), message: m };
+    crate::export::check_output_path(path).map_err(|e| err(e.0))?;
     let result = write_to(&tmp, inputs, run)
         .map_err(|e| err(e.to_string()))
         .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| err(e.to_string())));

@@ -175,3 +175,12 @@ pub fn validate_mcap(bytes: &[u8]) -> Result<(), String> {
     }
     Ok(())
 }
+
+/// Names of the files in `dir` (not below it) that end in `.tmp`.
+pub fn tmp_files(dir: &std::path::Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .filter(|n| n.ends_with(".tmp"))
+        .collect()
+}
