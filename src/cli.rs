@@ -450,7 +450,7 @@ impl DynamicsArgs {
         let payload = match (self.payload_mass, self.payload_box) {
             (Some(mass), Some(size)) => {
                 if !mass.is_finite() || mass <= 0.0 {
-                    return Err(BadInput(format!("--payload-mass must be positive and finite, got {mass}")));
+                    return Err(BadInput(format!("--payload-mass must be positive and finite, got {mass:?}")));
                 }
                 if size.iter().any(|x| !x.is_finite() || *x <= 0.0) {
                     return Err(BadInput(format!("--payload-box sizes must be positive and finite, got {size:?}")));
@@ -617,7 +617,11 @@ fn broken_pipe(e: &anyhow::Error) -> bool {
 
 /// Exit code for an error: 130 when interrupted, 2 when the user's input is at fault, else 1.
 fn exit_code(e: &anyhow::Error) -> i32 {
-    if e.chain().any(|c| c.is::<Interrupted>()) {
+    let stopped = |c: &(dyn std::error::Error + 'static)| {
+        c.is::<Interrupted>()
+            || matches!(c.downcast_ref::<crate::error::Error>(), Some(crate::error::Error::Interrupted))
+    };
+    if e.chain().any(stopped) {
         return 130;
     }
     let input = e.chain().any(|c| c.is::<BadInput>() || c.is::<crate::error::Error>());

@@ -115,6 +115,11 @@ pub enum Error {
         message: String,
     },
 
+    /// Work stopped because Ctrl-C or SIGTERM asked it to
+    /// ([`crate::pipeline::interrupt`]); nothing of it was returned.
+    #[error("stopped by Ctrl-C or SIGTERM")]
+    Interrupted,
+
     /// A field of a scene, task or candidate file with a bad value.
     #[error("{path}: field '{field}': {reason}")]
     InvalidField {

@@ -269,3 +269,25 @@ fn example_candidate_file_through_the_binary() {
         assert!(reason.contains(&format!("{depth:.4} m inside")), "{l}: {reason}");
     }
 }
+
+/// Labels name a dense candidate: distinct at any spacing (at 0.2 mm the three
+/// decimals they had gave runs of equal labels), and each label's offset is the
+/// candidate's position along the face to the printed precision.
+#[test]
+fn dense_labels_are_distinct_at_fine_spacing() {
+    let setup = paper_setup(None);
+    let scene = &setup.scene;
+    for spacing in [0.01, 2e-4, 7e-6] {
+        let gs = postgrasp::planning::GraspSpace { spacing, ..scene.grasp_space.clone() };
+        let grasps = gs.candidates(&scene.object.size, scene.gripper.finger[0], scene.pregrasp_height);
+        let labels: std::collections::BTreeSet<&str> = grasps.iter().map(|g| g.label.as_str()).collect();
+        assert_eq!(labels.len(), grasps.len(), "spacing {spacing}: labels repeat");
+        for g in grasps.iter().step_by(97) {
+            let (axis, value) = g.label.rsplit_once(' ').unwrap().1.split_once('=').unwrap();
+            let k = ["x", "y", "z"].iter().position(|a| *a == axis).unwrap();
+            let offset: f64 = value.parse().unwrap();
+            let exact = g.object_from_grasp.translation.vector[k];
+            assert!((offset - exact).abs() <= spacing / 2.0, "{}: {exact}", g.label);
+        }
+    }
+}

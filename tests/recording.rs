@@ -100,6 +100,24 @@ fn friction_recording_has_grip_topics_and_contact_arrows() {
     assert!(grips.iter().any(|(_, g)| g.normal.iter().all(|n| (n - 20.0).abs() < 0.5) && g.points == [4, 4]));
 }
 
+/// The recording's inputs for a run of `task` in `setup`'s scene.
+fn recording_inputs<'a>(setup: &'a Setup, task: &'a Task, analytic: &'a RunResult) -> RecordingInputs<'a> {
+    let t = &setup.scene.timing;
+    RecordingInputs {
+        tree: &setup.tree,
+        chain: &setup.chain,
+        task,
+        scene_text: &setup.scene.source_text,
+        scene_source: &setup.scene.source,
+        table_size: setup.scene.table.size,
+        table_position: setup.scene.table.position,
+        object_size: setup.scene.object.size,
+        analytic: Some(analytic),
+        task_start: t.approach + t.descend + t.hold,
+        pads: postgrasp::record::PadGeometry::of(&setup.scene.gripper),
+    }
+}
+
 fn record(dir: &std::path::Path, name: &str) -> (Setup, Task, SimResult, RunResult, std::path::PathBuf) {
     record_at(dir, name, 1e-3, "scenes/paper.toml")
 }
@@ -118,20 +136,7 @@ fn record_at(
     let run = simulate_run(&setup, &task, g, &opts).unwrap();
     let analytic = evaluate_run(&setup, &task, g).unwrap();
     let path = dir.join(name);
-    let t = &setup.scene.timing;
-    let inputs = RecordingInputs {
-        tree: &setup.tree,
-        chain: &setup.chain,
-        task: &task,
-        scene_text: &setup.scene.source_text,
-        scene_source: &setup.scene.source,
-        table_size: setup.scene.table.size,
-        table_position: setup.scene.table.position,
-        object_size: setup.scene.object.size,
-        analytic: Some(&analytic),
-        task_start: t.approach + t.descend + t.hold,
-        pads: postgrasp::record::PadGeometry::of(&setup.scene.gripper),
-    };
+    let inputs = recording_inputs(&setup, &task, &analytic);
     write_recording(&path, &inputs, &run).unwrap();
     (setup, task, run, analytic, path)
 }
@@ -430,4 +435,48 @@ fn check_layout(text: &str, joints: usize, robot: &str) {
     }
     assert_eq!(n, 2 * joints + 1, "{robot}: applied and analytic torque per joint, and the tracking error");
     assert_eq!(indices.len(), joints, "{robot}: every joint plotted");
+}
+
+/// A sink that takes `room` bytes and then fails as a full disk does.
+struct FullDisk {
+    data: std::io::Cursor<Vec<u8>>,
+    room: u64,
+}
+
+impl std::io::Write for FullDisk {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if self.data.position() + buf.len() as u64 > self.room {
+            return Err(std::io::Error::from_raw_os_error(28));
+        }
+        self.data.write(buf)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+impl std::io::Seek for FullDisk {
+    fn seek(&mut self, pos: std::io::SeekFrom) -> std::io::Result<u64> {
+        self.data.seek(pos)
+    }
+}
+
+/// A disk that fills while a recording is written (issue 25, item 15): the
+/// error is the disk's ("No space left on device"), not the MCAP writer's
+/// "attempted another write after a write method failed"; with room enough the
+/// same sink takes the whole recording.
+#[test]
+fn a_full_disk_is_reported_as_such() {
+    let dir = tempfile::tempdir().unwrap();
+    let (setup, task, run, analytic, path) = record(dir.path(), "whole.mcap");
+    let whole = std::fs::metadata(&path).unwrap().len();
+    let inputs = recording_inputs(&setup, &task, &analytic);
+    for room in [0, 1000, whole / 2, whole - 1] {
+        let sink = FullDisk { data: std::io::Cursor::new(Vec::new()), room };
+        let err = postgrasp::record::write_recording_to(sink, &inputs, &run).err().expect("a full disk").to_string();
+        assert!(err.contains("No space left on device"), "room {room} of {whole}: {err}");
+    }
+    let sink = FullDisk { data: std::io::Cursor::new(Vec::new()), room: whole };
+    let sink = postgrasp::record::write_recording_to(sink, &inputs, &run).unwrap();
+    assert_eq!(sink.data.into_inner(), std::fs::read(&path).unwrap(), "the same bytes as the file");
 }

@@ -2,7 +2,6 @@
 
 mod common;
 
-use std::collections::BTreeMap;
 use std::process::{Command as StdCommand, Stdio};
 use std::time::Duration;
 
@@ -22,22 +21,6 @@ fn plots_of_empty_data_render() {
     assert!(plots::effective_mass_heatmap("inf", &[1], &inf).is_ok());
 }
 
-fn files(dir: &std::path::Path) -> BTreeMap<String, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                out.insert(p.strip_prefix(dir).unwrap().display().to_string(), std::fs::read(&p).unwrap());
-            }
-        }
-    }
-    out
-}
-
 /// Two sweeps with the same inputs, on 1 and on 2 threads: byte-identical CSV, JSON, Markdown, figures and MCAP.
 #[test]
 fn sweep_outputs_are_identical_whatever_the_thread_count() {
@@ -52,7 +35,7 @@ fn sweep_outputs_are_identical_whatever_the_thread_count() {
             .unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     }
-    let (a, b) = (files(&dir.path().join("one")), files(&dir.path().join("two")));
+    let (a, b) = (common::files_under(&dir.path().join("one")), common::files_under(&dir.path().join("two")));
     assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>());
     assert!(a.keys().any(|k| k.ends_with(".mcap")) && a.keys().any(|k| k.starts_with("sim/")));
     for (k, v) in &a {
@@ -100,7 +83,7 @@ fn ctrl_c_during_a_sweep() {
     std::io::Read::read_to_string(child.stderr.as_mut().unwrap(), &mut stderr).unwrap();
     assert_eq!(status.code(), Some(130), "{stderr}");
     assert!(stderr.contains("sweep interrupted") && !stderr.contains("panicked"), "{stderr}");
-    let all = files(&out);
+    let all = common::files_under(&out);
     assert!(all.keys().all(|k| !k.ends_with(".tmp")), "a .tmp file was left");
     let summary: serde_json::Value = serde_json::from_slice(&all["report/summary.json"]).unwrap();
     assert_eq!(summary["interrupted"], true);

@@ -423,3 +423,177 @@ fn a_closed_stdout_ends_quietly() {
         assert!(out.join(file).exists(), "{args:?}: {file} written");
     }
 }
+
+/// Files listed (recursively) under `dir`, as paths relative to it.
+fn listing(dir: &Path) -> Vec<String> {
+    common::files_under(dir).into_keys().collect()
+}
+
+/// A signal after every run has finished (item 11): before the fix `evaluate`
+/// exited 130 with a report.md saying "interrupted" beside a summary.json saying
+/// `"interrupted": false`, and `simulate` said "nothing was written" beside its
+/// complete files. The rule now: the runs decide. Complete results are written
+/// whole, every file says not interrupted and the exit is 0; a command that had
+/// written nothing yet (`pareto`, `robust`) writes nothing and exits 130. The
+/// signal is placed at that instant by `POSTGRASP_TEST_INTERRUPT=runs_done`.
+#[test]
+fn a_late_signal_leaves_files_and_exit_code_in_agreement() {
+    let dir = tempfile::tempdir().unwrap();
+    let late = |args: &[&str], out: &Path| {
+        bin().args(args).arg("--out").arg(out).env("POSTGRASP_TEST_INTERRUPT", "runs_done").output().unwrap()
+    };
+    for (name, args) in [
+        ("evaluate", &["evaluate", "--task", "tasks/task1.toml", "--grasps", "4,5", "--quiet"][..]),
+        ("sweep", &["sweep", "--task", "tasks/task1.toml", "--grasps", "4", "--no-record", "--quiet"][..]),
+    ] {
+        let out = dir.path().join(name);
+        let o = late(args, &out);
+        assert_eq!(o.status.code(), Some(0), "{name}: {}", stderr_of(&o));
+        let summary: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("report/summary.json")).unwrap()).unwrap();
+        assert_eq!(summary["interrupted"], false, "{name}");
+        let md = std::fs::read_to_string(out.join("report/report.md")).unwrap();
+        assert!(!md.to_lowercase().contains("interrupted"), "{name}: report.md says interrupted");
+        no_tmp(&out);
+    }
+    let out = dir.path().join("simulate");
+    let o = late(&["simulate", "--task", "tasks/task1.toml", "--grasp", "4"], &out);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr_of(&o));
+    assert!(!stderr_of(&o).contains("nothing was written"), "{}", stderr_of(&o));
+    assert!(stdout.contains("wrote") && out.join("task1_g04.mcap").is_file(), "{stdout}");
+    for (name, args, says) in [
+        ("pareto", &["pareto", "--task", "tasks/task1.toml", "--quiet"][..], "no Pareto report written"),
+        (
+            "robust",
+            &[
+                "robust",
+                "--task",
+                "tasks/task1.toml",
+                "--grasps",
+                "4,5",
+                "--samples",
+                "2",
+                "--vary",
+                "object.mass=0.1",
+                "--quiet",
+            ][..],
+            "nothing was written",
+        ),
+    ] {
+        let out = dir.path().join(name);
+        let o = late(args, &out);
+        assert_eq!(o.status.code(), Some(130), "{name}: {}", stderr_of(&o));
+        assert!(stderr_of(&o).contains(says), "{name}: {}", stderr_of(&o));
+        let files = listing(&out);
+        assert!(files.is_empty(), "{name} wrote {files:?}");
+    }
+}
+
+/// Send SIGINT to `child` once `ready` holds (polled for at most 120 s) and
+/// `delay` later; the exit code, stderr and seconds from the signal to the exit.
+fn signal_when(
+    mut child: std::process::Child,
+    ready: impl Fn() -> bool,
+    delay: Duration,
+) -> (Option<i32>, String, f64) {
+    let start = Instant::now();
+    while !ready() {
+        assert!(child.try_wait().unwrap().is_none(), "the command ended before it was interrupted");
+        assert!(start.elapsed() < Duration::from_secs(120), "never ready");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    std::thread::sleep(delay);
+    assert!(child.try_wait().unwrap().is_none(), "the command ended before it was interrupted");
+    assert!(StdCommand::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap().success());
+    let sent = Instant::now();
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+    (status.code(), err, sent.elapsed().as_secs_f64())
+}
+
+/// Ctrl-C with 4.66 M dense candidates (item 12): `pareto` took 4.1-4.9 s and
+/// `robust` 24-36 s to stop, making the candidates and then passing each of the
+/// rest through the geometry checks; now the making asks every 4096 candidates
+/// and the parallel evaluation stops at the first after the signal. Signalled
+/// while the candidates are made, and in the evaluation.
+#[test]
+fn millions_of_candidates_stop_within_a_second() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("fine.toml");
+    let urdf = repo("urdf/baxter.urdf");
+    let text = std::fs::read_to_string(repo("scenes/paper.toml"))
+        .unwrap()
+        .replace("../urdf/baxter.urdf", &urdf.display().to_string())
+        .replace("spacing = 0.01 ", "spacing = 1e-6 ");
+    std::fs::write(&scene, text).unwrap();
+    let task = repo("tasks/task1.toml");
+    for (name, extra) in [("pareto", &[][..]), ("robust", &["--samples", "2", "--vary", "object.mass=0.1"][..])] {
+        for (phase, in_evaluation) in [("making the candidates", false), ("evaluating them", true)] {
+            let out = dir.path().join(format!("{name}_{in_evaluation}"));
+            let child = StdCommand::new(cargo_bin("postgrasp"))
+                .arg(name)
+                .args(extra)
+                .arg("--scene")
+                .arg(&scene)
+                .arg("--task")
+                .arg(&task)
+                .args(["--grasps", "dense", "--allow-large", "--quiet", "--out"])
+                .arg(&out)
+                .stdout(Stdio::null())
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap();
+            let started = Instant::now();
+            let (code, err, t) = if in_evaluation {
+                // The output folder is made once the candidates are.
+                signal_when(child, || out.join("report").is_dir(), Duration::from_millis(500))
+            } else {
+                signal_when(child, || started.elapsed() > Duration::from_millis(300), Duration::ZERO)
+            };
+            assert_eq!(code, Some(130), "{name} ({phase}): {err}");
+            assert!(!err.contains("panicked"), "{err}");
+            assert!(t < 1.5, "{name} took {t:.2} s to stop while {phase}");
+            if out.exists() {
+                assert!(listing(&out).is_empty(), "{name} wrote {:?}", listing(&out));
+            }
+            eprintln!("{name}, signalled while {phase}: stopped in {t:.2} s");
+        }
+    }
+}
+
+/// `reach --allow-large --span 10 --step 0.001` (400 M positions) allocated
+/// 10.5 GB up front (item 13); the grid is streamed: a few MB, and Ctrl-C stops it.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_huge_reach_grid_is_streamed() {
+    let child = StdCommand::new(cargo_bin("postgrasp"))
+        .args(["reach", "--allow-large", "--span", "10", "--step", "0.001"])
+        .current_dir(repo(""))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let pid = child.id();
+    let started = Instant::now();
+    let peak = std::cell::Cell::new(0u64);
+    let (code, err, t) = signal_when(
+        child,
+        || {
+            let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap_or_default();
+            let kb = status
+                .lines()
+                .find_map(|l| l.strip_prefix("VmHWM:"))
+                .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
+                .unwrap_or(0);
+            peak.set(kb);
+            started.elapsed() > Duration::from_secs(2)
+        },
+        Duration::ZERO,
+    );
+    assert_eq!(code, Some(130), "{err}");
+    assert!(err.contains("reach interrupted") && err.contains("of 400040001 positions"), "{err}");
+    assert!(t < 1.5, "{t} s to stop");
+    assert!(peak.get() > 0 && peak.get() < 200_000, "peak resident {} kB after 2 s", peak.get());
+}

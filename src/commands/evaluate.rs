@@ -44,6 +44,7 @@ pub fn run(opts: &EvaluateOptions) -> anyhow::Result<()> {
         Ok(())
     })?;
     pb.finish_and_clear();
+    crate::pipeline::interrupt::test_point("runs_done");
     let interrupted = crate::pipeline::sweep::any_interrupted(&outcomes);
     write_evaluation(&inputs, &outcomes, opts.norm, &opts.out, interrupted)?;
     let md = markdown::evaluation_report(&inputs, &outcomes, opts.norm, interrupted);

@@ -96,3 +96,12 @@ pub fn finish_gates(report: &crate::gates::GateReport, out: &Path, quiet: bool) 
     }
     Ok(())
 }
+
+/// A library result whose [`crate::error::Error::Interrupted`] becomes the
+/// command's interruption (exit 130) with `message` (what was written).
+pub(crate) fn or_stopped<T>(r: Result<T, crate::error::Error>, message: &str) -> anyhow::Result<T> {
+    r.map_err(|e| match e {
+        crate::error::Error::Interrupted => crate::error::Interrupted(message.to_string()).into(),
+        e => e.into(),
+    })
+}

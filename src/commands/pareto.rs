@@ -105,18 +105,27 @@ fn prepare(r: &ParetoRequest) -> anyhow::Result<Prepared> {
     Ok(Prepared { inputs, grasps, grasp_set, objectives: r.objectives.clone(), weights, digests })
 }
 
+/// What an interrupted `pareto` says.
+const STOPPED: &str = "interrupted: no Pareto report written";
+
 /// Run `pareto`.
 pub fn run(opts: &ParetoOptions) -> anyhow::Result<()> {
     let p = prepare(&opts.request)?;
     let _lock = prepare_out_dir(&opts.out, &[if opts.shard.is_some() { "shards" } else { "report" }])?;
     let selected: Vec<usize> = opts.shard.map_or_else(|| (0..p.grasps.len()).collect(), |s| s.select(p.grasps.len()));
-    let mine: Vec<Grasp> = selected.iter().map(|&i| p.grasps[i].clone()).collect();
+    // A shard's own candidates; the whole set as it is without a shard (no copy of millions).
+    let mine: Vec<Grasp> = match opts.shard {
+        Some(_) => selected.iter().map(|&i| p.grasps[i].clone()).collect(),
+        None => Vec::new(),
+    };
+    let mine = if opts.shard.is_some() { &mine[..] } else { &p.grasps[..] };
     let (setup, task) = (&p.inputs.setup, &p.inputs.tasks[0]);
     let pb = progress_bar(mine.len() as u64, opts.quiet, "evaluating");
-    let outcomes = evaluate_candidates(setup, task, &mine, &|| pb.inc(1))?;
+    let outcomes = super::or_stopped(evaluate_candidates(setup, task, mine, &|| pb.inc(1)), STOPPED)?;
     pb.finish_and_clear();
+    interrupt::test_point("runs_done");
     if interrupt::requested() {
-        anyhow::bail!(Interrupted("interrupted: no Pareto report written".into()));
+        anyhow::bail!(Interrupted(STOPPED.into()));
     }
     if let Some(s) = opts.shard {
         let path = shard::save(
@@ -191,7 +200,10 @@ pub(crate) fn candidates(
             let n = scene.grasp_space.count(&scene.object.size, scene.gripper.finger[0]);
             let field = format!("{}: grasp_space.spacing", scene.source);
             limits.check_input(&field, "dense candidates", n, limits.candidates)?;
-            (scene.dense_grasps(), "dense".into())
+            let Some(grasps) = scene.dense_grasps_until(interrupt::requested) else {
+                anyhow::bail!(Interrupted(format!("interrupted while making {n} dense candidates: nothing written")));
+            };
+            (grasps, "dense".into())
         }
         GraspSelection::File(p) => {
             (load_candidate_file(p, inputs.setup.scene.pregrasp_height, limits)?, p.display().to_string())

@@ -51,12 +51,12 @@ pub struct ReachCell {
 pub fn scan(args: &ReachOptions) -> anyhow::Result<(Vec<ReachCell>, String)> {
     if !(args.step.is_finite() && args.step > 0.0 && args.span.is_finite() && args.span >= 0.0) {
         anyhow::bail!(BadInput(format!(
-            "--step must be positive and --span non-negative, got {} and {}",
+            "--step must be positive and --span non-negative, got {:?} and {:?}",
             args.step, args.span
         )));
     }
     if !(args.margin.is_finite() && args.margin >= 0.0) {
-        anyhow::bail!(BadInput(format!("--margin must be a finite angle >= 0 rad, got {}", args.margin)));
+        anyhow::bail!(BadInput(format!("--margin must be a finite angle >= 0 rad, got {:?}", args.margin)));
     }
     let side = 2.0 * (args.span / args.step + 1e-9).floor() + 1.0;
     args.limits.check_input("--span / --step", "grid points", side * side, args.limits.reach_points)?;
@@ -116,6 +116,7 @@ pub fn scan(args: &ReachOptions) -> anyhow::Result<(Vec<ReachCell>, String)> {
         results.extend(row);
     }
     pb.finish_and_clear();
+    crate::pipeline::interrupt::test_point("runs_done");
     let runs = inputs.tasks.len() * inputs.grasps.len();
     let mut s = String::new();
     let _ = writeln!(

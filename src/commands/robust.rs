@@ -208,6 +208,9 @@ impl Study {
     }
 }
 
+/// What an interrupted `robust` says.
+const STOPPED: &str = "robust interrupted: nothing was written";
+
 /// Run `robust`.
 pub fn run(opts: &RobustOptions) -> anyhow::Result<()> {
     let study = prepare(&opts.request)?;
@@ -218,18 +221,22 @@ pub fn run(opts: &RobustOptions) -> anyhow::Result<()> {
     };
     let runs = (selected.len() * study.inputs.tasks.len() * study.grasps.len()) as u64;
     let pb = progress_bar(runs, opts.quiet, "robust");
-    let results = evaluate_units(
-        &study.inputs.setup,
-        &study.inputs.tasks,
-        &study.grasps,
-        &study.units,
-        &selected,
-        opts.request.feasibility,
-        &|| pb.inc(1),
+    let results = super::or_stopped(
+        evaluate_units(
+            &study.inputs.setup,
+            &study.inputs.tasks,
+            &study.grasps,
+            &study.units,
+            &selected,
+            opts.request.feasibility,
+            &|| pb.inc(1),
+        ),
+        STOPPED,
     )?;
     pb.finish_and_clear();
+    interrupt::test_point("runs_done");
     if interrupt::requested() {
-        anyhow::bail!(Interrupted("robust interrupted: nothing was written".into()));
+        anyhow::bail!(Interrupted(STOPPED.into()));
     }
     if let Some(s) = opts.shard {
         let path = shard::save(

@@ -49,6 +49,7 @@ pub fn run(opts: &SimulateOptions) -> anyhow::Result<()> {
     let analytic = evaluate_run(&inputs.setup, task, grasp)?;
     let outputs = SimOutputs { record: opts.record, step_logs: opts.step_logs };
     let simulated = simulate_all(&inputs, &[0], &[&analytic], &opts.out, outputs, &|| {})?;
+    crate::pipeline::interrupt::test_point("runs_done");
     // Interrupted is what the run says, not the signal: a signal after the run
     // has finished leaves its complete outputs and exit code 0.
     let (summaries, _) = split(simulated.clone());

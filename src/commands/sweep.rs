@@ -263,6 +263,7 @@ pub fn run(opts: &SweepOptions) -> anyhow::Result<()> {
     let outputs = SimOutputs { record: r.record, step_logs: r.step_logs };
     let simulated = simulate_all(&inputs, &selected, &analytic, &opts.out, outputs, &|| pb.inc(1))?;
     pb.finish_and_clear();
+    interrupt::test_point("runs_done");
     if let Some(s) = opts.shard {
         if interrupt::requested() {
             anyhow::bail!(Interrupted(format!("sweep shard {}/{} interrupted: no shard file written", s.k, s.n)));

@@ -238,7 +238,7 @@ impl Chain {
     pub fn with_payload(&self, payload: &Payload) -> Result<Chain> {
         let bad = |reason: String| Error::InvalidPayload { reason };
         if !payload.mass.is_finite() || payload.mass <= 0.0 {
-            return Err(bad(format!("mass must be positive and finite, got {}", payload.mass)));
+            return Err(bad(format!("mass must be positive and finite, got {:?}", payload.mass)));
         }
         check_inertia(&payload.inertia_com).map_err(bad)?;
         if payload.frame_from_com.translation.vector.iter().any(|x| !x.is_finite()) {

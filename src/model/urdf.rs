@@ -559,7 +559,7 @@ impl Reader<'_> {
                 None => 0.0,
             };
             if !damping.is_finite() || damping < 0.0 {
-                return Err(bad(format!("damping must be finite and non-negative, got {damping}")));
+                return Err(bad(format!("damping must be finite and non-negative, got {damping:?}")));
             }
             let mimic = match child(*node, "mimic") {
                 Some(m) => {
@@ -629,7 +629,7 @@ fn link_inertia(node: Node) -> std::result::Result<SpatialInertia, String> {
         return Ok(SpatialInertia::ZERO);
     }
     if !m.is_finite() || m < 0.0 {
-        return Err(format!("mass must be positive (or 0 for a massless frame) and finite, got {m}"));
+        return Err(format!("mass must be positive (or 0 for a massless frame) and finite, got {m:?}"));
     }
     let (xyz, rpy) = origin(node).map_err(|_| {
         let o = child(node, "origin");

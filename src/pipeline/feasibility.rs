@@ -306,12 +306,18 @@ pub struct CandidateOutcome {
 
 /// Geometry checks, then the pipeline, then the checks along its path. Metrics
 /// are kept for runs rejected by velocity, torque or table, so they can be compared.
+/// [`crate::error::Error::Interrupted`] once Ctrl-C or SIGTERM asked to stop.
 pub fn evaluate_candidate(
     setup: &Setup,
     geometry: &Geometry,
     task: &Task,
     grasp: &Grasp,
 ) -> Result<CandidateOutcome, crate::error::Error> {
+    // After Ctrl-C the remaining candidates (millions, perhaps) cost an atomic
+    // load each, and a parallel collect into `Result` stops at the first.
+    if crate::pipeline::interrupt::requested() {
+        return Err(crate::error::Error::Interrupted);
+    }
     if let Some(r) = check_grasp_geometry(setup, geometry, grasp) {
         return Ok(CandidateOutcome { metrics: None, rejection: Some(r) });
     }

@@ -563,6 +563,9 @@ fn raw_outcome(
     grasp: &crate::planning::Grasp,
     feasibility: Feasibility,
 ) -> Result<Raw, crate::error::Error> {
+    if crate::pipeline::interrupt::requested() {
+        return Err(crate::error::Error::Interrupted);
+    }
     let values = |m: &crate::pipeline::RunMetrics| {
         [m.h_tov, m.h_tme, m.h_tem, m.grip_margin.map_or(f64::NAN, |g| 1.0 / g), m.safe_time]
     };

@@ -83,10 +83,10 @@ impl Default for GraspSpace {
 impl GraspSpace {
     pub(crate) fn validate(&self) -> Result<(), (&'static str, String)> {
         if !(self.spacing.is_finite() && self.spacing > 0.0) {
-            return Err(("grasp_space.spacing", format!("must be a positive length (m), got {}", self.spacing)));
+            return Err(("grasp_space.spacing", format!("must be a positive length (m), got {:?}", self.spacing)));
         }
         if !(self.depth.is_finite() && self.depth >= 0.0) {
-            return Err(("grasp_space.depth", format!("must be a non-negative length (m), got {}", self.depth)));
+            return Err(("grasp_space.depth", format!("must be a non-negative length (m), got {:?}", self.depth)));
         }
         if let Some(a) = self.approaches.iter().find(|a| !FACES.contains(&a.as_str())) {
             return Err(("grasp_space.approaches", format!("'{a}' is not one of {FACES:?}")));
@@ -121,8 +121,25 @@ impl GraspSpace {
     /// (`finger_width` wide) on the face; the tool frame `depth` inside the face.
     /// Numbered from 1 in a fixed order. The opening limit is not applied here:
     /// candidates too wide for the gripper are rejected by the feasibility filter, with the reason.
+    ///
+    /// Labels give the grasp point's offset with as many decimals as the
+    /// spacing needs (at least 3), so no two candidates share a label.
     #[must_use]
     pub fn candidates(&self, size: &Vector3<f64>, finger_width: f64, pregrasp_distance: f64) -> Vec<Grasp> {
+        self.candidates_until(size, finger_width, pregrasp_distance, || false).unwrap_or_default()
+    }
+
+    /// [`GraspSpace::candidates`], asking `stop` every 4096 candidates (for
+    /// Ctrl-C on millions of them): `None` when it said stop.
+    #[must_use]
+    pub fn candidates_until(
+        &self,
+        size: &Vector3<f64>,
+        finger_width: f64,
+        pregrasp_distance: f64,
+        stop: fn() -> bool,
+    ) -> Option<Vec<Grasp>> {
+        let digits = ((-self.spacing.log10()).ceil().max(0.0) as usize).clamp(3, 12);
         let h = size / 2.0;
         let axis_name = ["x", "y", "z"];
         let mut out = Vec::new();
@@ -140,12 +157,15 @@ impl GraspSpace {
                     let y = Vector3::ith(c, *flip);
                     let rot = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[y.cross(&z), y, z]));
                     for k in 0..n {
+                        if out.len() % 4096 == 0 && stop() {
+                            return None;
+                        }
                         let u = (k as f64 - (n - 1) as f64 / 2.0) * self.spacing;
                         let mut p = Vector3::zeros();
                         p[a] = sign * (h[a] - self.depth);
                         p[s] = u;
                         let label = format!(
-                            "{face} close-{}{} {}={u:+.3}",
+                            "{face} close-{}{} {}={u:+.digits$}",
                             axis_name[c],
                             if *flip > 0.0 { "+" } else { "-" },
                             axis_name[s]
@@ -156,7 +176,7 @@ impl GraspSpace {
                 }
             }
         }
-        out
+        Some(out)
     }
 }
 

@@ -94,7 +94,7 @@ impl ChecksSpec {
         for (key, value) in limits.iter().map(|(k, v)| ((*k).to_string(), *v)).chain(joint_limits) {
             if let Some(v) = value {
                 if !(v.is_finite() && v >= 0.0) {
-                    return Err(bad(&key, format!("must be a finite number >= 0, got {v}")));
+                    return Err(bad(&key, format!("must be a finite number >= 0, got {v:?}")));
                 }
             }
         }

@@ -136,12 +136,12 @@ impl Gripper {
         for (field, value) in [("gripper.force", self.force), ("gripper.friction", self.friction)] {
             if let Some(x) = value {
                 if !(x.is_finite() && x > 0.0) {
-                    return Err((field, format!("must be positive, got {x}")));
+                    return Err((field, format!("must be positive, got {x:?}")));
                 }
             }
         }
         if !(self.finger_mass.is_finite() && self.finger_mass > 0.0) {
-            return Err(("gripper.finger_mass", format!("must be positive (kg), got {}", self.finger_mass)));
+            return Err(("gripper.finger_mass", format!("must be positive (kg), got {:?}", self.finger_mass)));
         }
         if self.model == GraspModel::Friction {
             if self.force.is_none() {

@@ -70,7 +70,7 @@ impl Safety {
             ));
         }
         if !(self.transient_factor.is_finite() && self.transient_factor > 0.0) {
-            return Err(("safety.transient_factor", format!("must be positive, got {}", self.transient_factor)));
+            return Err(("safety.transient_factor", format!("must be positive, got {:?}", self.transient_factor)));
         }
         Ok(())
     }
@@ -320,6 +320,12 @@ impl Scene {
         self.grasp_space.candidates(&self.object.size, self.gripper.finger[0], self.pregrasp_height)
     }
 
+    /// [`Scene::dense_grasps`], stopped (`None`) when `stop` says so.
+    #[must_use]
+    pub fn dense_grasps_until(&self, stop: fn() -> bool) -> Option<Vec<Grasp>> {
+        self.grasp_space.candidates_until(&self.object.size, self.gripper.finger[0], self.pregrasp_height, stop)
+    }
+
     /// Path of the URDF, resolved against the scene's directory (`None`: the embedded default).
     #[must_use]
     pub fn urdf_path(&self) -> Option<PathBuf> {
@@ -378,7 +384,7 @@ fn object(o: &ObjectFile, table: &Table, source: &str) -> Result<ObjectSpec, Err
         ));
     }
     if o.mass <= 0.0 || o.mass > MAX_MASS {
-        return Err(bad("object.mass", format!("must be positive (kg) and at most {MAX_MASS:e}, got {}", o.mass)));
+        return Err(bad("object.mass", format!("must be positive (kg) and at most {MAX_MASS:e}, got {:?}", o.mass)));
     }
     let size = Vector3::from(o.size);
     let inertia_com = match o.inertia {
@@ -443,7 +449,7 @@ fn grasps(g: &GraspsFile, object: &ObjectSpec, limits: &Limits, source: &str) ->
         return Err(bad("grasps.depth", format!("{} m is outside the object's height 0..{} m", g.depth, size.z)));
     }
     if g.pregrasp_height <= 0.0 {
-        return Err(bad("grasps.pregrasp_height", format!("must be positive (m), got {}", g.pregrasp_height)));
+        return Err(bad("grasps.pregrasp_height", format!("must be positive (m), got {:?}", g.pregrasp_height)));
     }
     Ok((0..g.count)
         .map(|k| {
@@ -477,7 +483,7 @@ fn settings(f: &SceneFile, limits: &Limits, source: &str) -> Result<(), Error> {
     if f.controller.kp <= 0.0 || f.controller.kd <= 0.0 {
         return Err(bad(
             "controller",
-            format!("kp and kd must be positive, got {} and {}", f.controller.kp, f.controller.kd),
+            format!("kp and kd must be positive, got {:?} and {:?}", f.controller.kp, f.controller.kd),
         ));
     }
     let t = &f.timing;

@@ -88,7 +88,7 @@ impl Task {
             return Err(field_err(
                 source,
                 "sample_rate",
-                format!("must be a positive number of waypoints per second, got {}", f.sample_rate),
+                format!("must be a positive number of waypoints per second, got {:?}", f.sample_rate),
             ));
         }
         if f.segments.is_empty() {
@@ -99,7 +99,11 @@ impl Task {
             let field = |k: &str| format!("segments[{i}].{k}");
             check_finite(source, &field("translation"), &s.translation)?;
             if !(s.duration.is_finite() && s.duration > 0.0) {
-                return Err(field_err(source, &field("duration"), format!("must be positive (s), got {}", s.duration)));
+                return Err(field_err(
+                    source,
+                    &field("duration"),
+                    format!("must be positive (s), got {:?}", s.duration),
+                ));
             }
             let translation = Vector3::from(s.translation);
             if translation.norm() < 1e-9 {

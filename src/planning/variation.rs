@@ -177,9 +177,9 @@ fn check(key: VaryKey, spread: &Spread) -> Result<(), String> {
             Ok(())
         }
         (_, Spread::Choice(_)) => Err(format!("{name} is a spread: write {name}=SPREAD")),
-        (_, Spread::Uniform(x)) if *x < 0.0 => Err(format!("{name}: the spread must be non-negative, got {x}")),
+        (_, Spread::Uniform(x)) if *x < 0.0 => Err(format!("{name}: the spread must be non-negative, got {x:?}")),
         (k, Spread::Uniform(x)) if k.relative() && *x >= 1.0 => {
-            Err(format!("{name}: a relative spread must be below 1 (the value would reach 0), got {x}"))
+            Err(format!("{name}: a relative spread must be below 1 (the value would reach 0), got {x:?}"))
         }
         _ => Ok(()),
     }

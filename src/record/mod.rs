@@ -320,9 +320,77 @@ impl Channels {
     }
 }
 
+/// A file that remembers its first write error. The MCAP writer reports a
+/// failed write only as "attempted another write after a write method failed"
+/// on the next one, and the SDK's `log` drops errors; the recording's error is
+/// this first one (a full disk: "No space left on device").
+struct FirstError<W> {
+    inner: W,
+    first: std::sync::Arc<std::sync::Mutex<Option<std::io::Error>>>,
+}
+
+impl<W> FirstError<W> {
+    fn keep<T>(&self, r: std::io::Result<T>) -> std::io::Result<T> {
+        if let Err(e) = &r {
+            if let Ok(mut first) = self.first.lock() {
+                first.get_or_insert_with(|| std::io::Error::new(e.kind(), e.to_string()));
+            }
+        }
+        r
+    }
+}
+
+impl<W: std::io::Write> std::io::Write for FirstError<W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let r = self.inner.write(buf);
+        self.keep(r)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        let r = self.inner.flush();
+        self.keep(r)
+    }
+}
+
+impl<W: std::io::Seek> std::io::Seek for FirstError<W> {
+    fn seek(&mut self, pos: std::io::SeekFrom) -> std::io::Result<u64> {
+        let r = self.inner.seek(pos);
+        self.keep(r)
+    }
+}
+
 fn write_to(tmp: &Path, inputs: &RecordingInputs, run: &SimResult) -> Res {
+    let file = write_recording_to(File::create(tmp)?, inputs, run)?;
+    file.sync_all()?;
+    Ok(())
+}
+
+/// Write `run` as MCAP into any seekable `sink` (a file, an in-memory
+/// `Cursor`) and hand it back, flushed. A failed write is reported as the
+/// sink's first error (a full disk: "No space left on device"), not as the
+/// MCAP writer's later "attempted another write after a write method failed".
+pub fn write_recording_to<W>(
+    sink: W,
+    inputs: &RecordingInputs,
+    run: &SimResult,
+) -> Result<W, Box<dyn std::error::Error>>
+where
+    W: std::io::Write + std::io::Seek + Send + 'static,
+{
+    let first = std::sync::Arc::new(std::sync::Mutex::new(None));
+    let result = write_sink(FirstError { inner: sink, first: first.clone() }, inputs, run);
+    match first.lock().ok().and_then(|mut f| f.take()) {
+        Some(e) => Err(e.into()),
+        None => Ok(result?.inner),
+    }
+}
+
+/// Write the recording into `file` and hand it back, flushed.
+fn write_sink<W>(file: W, inputs: &RecordingInputs, run: &SimResult) -> Result<W, Box<dyn std::error::Error>>
+where
+    W: std::io::Write + std::io::Seek + Send + 'static,
+{
     let ctx = Context::new();
-    let file = BufWriter::new(File::create(tmp)?);
+    let file = BufWriter::new(file);
     let options = McapWriteOptions::new().compression(Some(foxglove::McapCompression::Zstd)).chunk_size(Some(1 << 20));
     let writer = ctx.mcap_writer_with_options(options).create(file)?;
     // Metadata and attachments before any schema or channel.
@@ -336,9 +404,7 @@ fn write_to(tmp: &Path, inputs: &RecordingInputs, run: &SimResult) -> Res {
     description.log_with_meta(&cdr_string(&inputs.tree.urdf_text), PartialMetadata { log_time: Some(ns(0.0)) });
     write_steps(&channels, inputs, run);
     let file = writer.close()?;
-    let file = file.into_inner().map_err(|e| e.into_error())?;
-    file.sync_all()?;
-    Ok(())
+    Ok(file.into_inner().map_err(|e| e.into_error())?)
 }
 
 fn write_metadata<W: std::io::Write + std::io::Seek + Send + 'static>(
