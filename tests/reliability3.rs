@@ -244,8 +244,8 @@ fn merge(inputs: &[&Path], out: &Path) -> (Option<i32>, String) {
     (o.status.code(), stderr_of(&o))
 }
 
-/// Every single-bit flip of a shard file (at every 37th byte, each of the 8
-/// bits in turn) is refused before anything is decoded: CBOR has no checksum,
+/// Every single-bit flip of a shard file (every bit of every byte, 8976 for
+/// this 1122-byte shard) is refused before anything is decoded: CBOR has no checksum,
 /// the shard's SHA-256 trailer does. Through the binary for a few; the intact
 /// split merges.
 #[test]
@@ -263,22 +263,23 @@ fn merge_refuses_every_bit_flip_of_a_shard() {
     let shard = d.join("s1/shards/robust_1_of_2.bin");
     let bytes = std::fs::read(&shard).unwrap();
     let mut flips = 0;
-    for (i, offset) in (0..bytes.len()).step_by(37).enumerate() {
+    for (i, (offset, bit)) in (0..bytes.len()).flat_map(|o| (0..8).map(move |b| (o, b))).enumerate() {
         let mut bad = bytes.clone();
-        bad[offset] ^= 1 << (i % 8);
+        bad[offset] ^= 1 << bit;
         let path = d.join("flipped.bin");
         std::fs::write(&path, &bad).unwrap();
         let err = postgrasp::pipeline::shard::read_verified(&path).unwrap_err().to_string();
         assert!(err.contains("SHA-256"), "flip at byte {offset}: {err}");
         flips += 1;
-        if i % 50 == 0 {
+        if i % 400 == 0 {
             std::fs::create_dir_all(d.join("f/shards")).unwrap();
             std::fs::write(d.join("f/shards/robust_1_of_2.bin"), &bad).unwrap();
             let (code, err) = merge(&[&d.join("f"), &d.join("s2")], &d.join("m_bad"));
             assert_eq!(code, Some(2), "flip at byte {offset} merged: {err}");
         }
     }
-    assert!(flips > 20, "{flips} flips tried");
+    assert_eq!(flips, 8 * bytes.len(), "every bit of the shard flipped once");
+    assert!(flips > 313, "{flips} flips tried");
     let truncated = d.join("f/shards/robust_1_of_2.bin");
     std::fs::write(&truncated, &bytes[..bytes.len() - 1]).unwrap();
     assert_eq!(merge(&[&d.join("f"), &d.join("s2")], &d.join("m_bad")).0, Some(2), "a truncated shard");

@@ -76,10 +76,11 @@ impl StateReader {
             }
         }
         // A q_/v_/a_ column that names no joint of the arm is a typo, not a pass-through column.
+        let known: std::collections::HashSet<&str> = joints.iter().copied().collect();
         for h in &header {
             for prefix in ["q_", "v_", "a_"] {
                 if let Some(j) = h.strip_prefix(prefix) {
-                    if !joints.contains(&j) {
+                    if !known.contains(j) {
                         return Err(BadInput(format!(
                             "{file}: column '{h}' names no joint of the {robot} (joints: {})",
                             joints.join(", ")
