@@ -8,9 +8,16 @@
 #
 # Runs, with each binary: evaluate (gravity on and off), pareto on the three
 # tasks with the paper's grasps and the dense set, pareto on the example
-# candidate file, sweep, reach. Per-step simulation CSVs (sim/) are left out:
-# they are opt-in (--step-logs) since issue 11. Files only the new binary writes
-# are listed as new. Exit 0 when every file of the old output is byte-identical.
+# candidate file, sweep, reach, robust (with claims), simulate (one run, with
+# its step log), dynamics on the three example state tables, and pareto,
+# robust and sweep split into shards and merged. Per-step simulation CSVs of
+# the sweep (sim/) are left out: they are opt-in (--step-logs) since issue 11.
+# Files only the new binary writes are listed as new. Exit 0 when every file of
+# the old output is byte-identical.
+#
+# Renames: a file NAME of the old output that the new binary writes as NEW is
+# compared with it when RENAMES names a file of lines `OLD_PATH NEW_PATH`
+# (paths relative to the output folder): RENAMES=file tools/compare_outputs.sh A B
 set -euo pipefail
 cd "$(dirname "$0")/.."
 old=$1
@@ -29,6 +36,24 @@ run() {
   "$bin" sweep --quiet --out "$out/sweep"
   "$bin" reach --quiet > "$out/reach.txt"
   rm -rf "$out/sweep/sim"
+  local vary=(--vary object.mass=0.1,object.position=0.01)
+  "$bin" robust --quiet --samples 4 "${vary[@]}" --claims tasks/paper_claims.toml --out "$out/robust"
+  # What simulate prints, with the output folder (which differs between the two runs) as OUT.
+  "$bin" simulate --task tasks/task2.toml --grasp 6 --step-logs --out "$out/simulate" | sed "s|$out|OUT|g" > "$out/simulate.txt"
+  mkdir -p "$out/dynamics"
+  "$bin" dynamics --arm left --input examples/states/baxter_left.csv --output "$out/dynamics/baxter.csv" 2>/dev/null
+  "$bin" dynamics --urdf urdf/panda.urdf --tip panda_hand_tcp --input examples/states/panda.csv --output "$out/dynamics/panda.csv" 2>/dev/null
+  "$bin" dynamics --urdf urdf/ur5.urdf --tip tool0 --input examples/states/ur5.csv --output "$out/dynamics/ur5.csv" 2>/dev/null
+  for k in 1 2 3; do
+    "$bin" pareto --quiet --grasps dense --task tasks/task2.toml --shard $k/3 --out "$out/shards/pareto$k"
+    "$bin" robust --quiet --samples 4 "${vary[@]}" --shard $k/3 --out "$out/shards/robust$k"
+    "$bin" sweep --quiet --no-record --task tasks/task1.toml --shard $k/3 --out "$out/shards/sweep$k"
+  done
+  for study in pareto robust sweep; do
+    "$bin" merge --quiet "$out/shards/${study}1" "$out/shards/${study}2" "$out/shards/${study}3" --out "$out/merged_$study"
+  done
+  # Shard files embed the binary's request encoding and digests; the merged results are what must agree.
+  rm -rf "$out/shards"
 }
 run "$old" "$work/old"
 run "$new" "$work/new"
@@ -45,6 +70,17 @@ if [ -n "$missing" ]; then
   exit 1
 fi
 differ=0
+if [ -n "${RENAMES:-}" ]; then
+  while read -r from to; do
+    [ -z "$from" ] && continue
+    if [ -f "$work/old/$from" ] && [ -f "$work/new/$to" ]; then
+      mkdir -p "$(dirname "$work/new/$from")"
+      mv "$work/new/$to" "$work/new/$from"
+      echo "renamed: $from -> $to"
+    fi
+  done < "$RENAMES"
+  (cd "$work/new" && find . -type f | sort) > "$work/new.list"
+fi
 while read -r f; do
   if ! cmp -s "$work/old/$f" "$work/new/$f"; then
     echo "differs: $f"
