@@ -14,7 +14,7 @@ use crate::commands::dynamics::{ChainSpec, DynamicsOptions, PayloadBox};
 use crate::error::{BadInput, Interrupted};
 use crate::metrics::selection::Norm;
 use crate::pipeline::InputSpec;
-use crate::planning::Limits;
+use crate::planning::{GraspSelection, Limits};
 
 /// The command line.
 #[derive(Parser, Debug)]
@@ -69,6 +69,11 @@ pub enum Command {
     Merge(MergeArgs),
 }
 
+/// `--grasps SOURCE[:IDS]`.
+fn parse_selection(s: &str) -> Result<GraspSelection, String> {
+    s.parse()
+}
+
 /// `postgrasp robust`.
 #[derive(Args, Debug)]
 pub struct RobustArgs {
@@ -78,9 +83,11 @@ pub struct RobustArgs {
     /// Task file; repeat for several (default: the embedded paper tasks 1-3).
     #[arg(long = "task")]
     tasks: Vec<PathBuf>,
-    /// Candidates: paper (the scene's grasps), dense, grasp numbers like 1,6,10, or a candidate file.
-    #[arg(long, default_value = "paper")]
-    grasps: String,
+    /// Grasps: SOURCE[:IDS], SOURCE paper (the scene's [grasps]), dense (its [grasp_space]) or a
+    /// candidate file (.csv/.json), IDS labels or 1-based positions (paper:1,4  planner.csv:g7);
+    /// plain numbers like 1,6,10 mean paper:1,6,10.
+    #[arg(long, default_value = "paper", value_parser = parse_selection)]
+    grasps: GraspSelection,
     /// Samples of the scrambled Sobol design (1..65536).
     #[arg(long, default_value_t = 64)]
     samples: usize,
@@ -199,9 +206,11 @@ pub struct RunSelection {
     /// Task file; repeat for several (default: the embedded paper tasks 1-3).
     #[arg(long = "task")]
     tasks: Vec<PathBuf>,
-    /// Grasp numbers, e.g. 1,6,10 (default: all of the scene's grasps).
-    #[arg(long, value_delimiter = ',')]
-    grasps: Option<Vec<usize>>,
+    /// Grasps: SOURCE[:IDS], SOURCE paper (the scene's [grasps]), dense (its [grasp_space]) or a
+    /// candidate file (.csv/.json), IDS labels or 1-based positions (paper:1,4  planner.csv:g7);
+    /// plain numbers like 1,6,10 mean paper:1,6,10.
+    #[arg(long, default_value = "paper", value_parser = parse_selection)]
+    grasps: GraspSelection,
     /// Override the scene's gravity setting.
     #[arg(long, value_enum)]
     gravity: Option<OnOff>,
@@ -299,10 +308,11 @@ pub struct ParetoArgs {
     /// Task file.
     #[arg(long)]
     task: PathBuf,
-    /// Candidates: paper (the scene's grasps), dense (the scene's [grasp_space]),
-    /// grasp numbers like 1,6,10, or a candidate file (.csv or .json, see docs/formats.md).
-    #[arg(long, default_value = "paper")]
-    grasps: String,
+    /// Grasps: SOURCE[:IDS], SOURCE paper (the scene's [grasps]), dense (its [grasp_space]) or a
+    /// candidate file (.csv/.json), IDS labels or 1-based positions (paper:1,4  planner.csv:g7);
+    /// plain numbers like 1,6,10 mean paper:1,6,10.
+    #[arg(long, default_value = "paper", value_parser = parse_selection)]
+    grasps: GraspSelection,
     /// Override the scene's gravity setting.
     #[arg(long)]
     gravity: Option<OnOff>,
@@ -337,10 +347,13 @@ pub struct SimulateArgs {
     /// Task file.
     #[arg(long)]
     task: PathBuf,
-    /// Grasp number.
-    #[arg(long)]
-    grasp: usize,
-    /// Output directory (sim/, <task>_gNN.mcap).
+    /// The scene's grasp number: short for --grasps paper:N.
+    #[arg(long, conflicts_with = "grasps", required_unless_present = "grasps")]
+    grasp: Option<usize>,
+    /// The one grasp to simulate: SOURCE:ID as for evaluate (paper:4, dense:<label>, planner.csv:g7).
+    #[arg(long, value_parser = parse_selection)]
+    grasps: Option<GraspSelection>,
+    /// Output directory (sim/, <task>_gNN.mcap or <task>_<label>.mcap).
     #[arg(long, default_value = "recordings")]
     out: PathBuf,
     /// Do not write the MCAP recording.
@@ -540,7 +553,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             request: pareto::ParetoRequest {
                 scene: a.scene,
                 task: a.task,
-                grasps: a.grasps,
+                grasps: a.grasps.to_string(),
                 objectives: a.objectives.0,
                 weights: a.weights.map(|w| w.0),
                 gravity: a.gravity.map(on),
@@ -554,7 +567,11 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Simulate(a) => simulate::run(&simulate::SimulateOptions {
             scene: a.scene,
             task: a.task,
-            grasp: a.grasp,
+            grasps: match (a.grasp, a.grasps) {
+                (Some(n), _) => GraspSelection::scene_numbers(&[n]),
+                (None, Some(g)) => g,
+                (None, None) => GraspSelection::scene(),
+            },
             out: a.out,
             record: !a.no_record,
             step_logs: a.step_logs,
@@ -565,7 +582,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             request: robust::RobustRequest {
                 scene: a.scene,
                 tasks: a.tasks,
-                grasps: a.grasps,
+                grasps: a.grasps.to_string(),
                 samples: a.samples,
                 seed: a.seed,
                 vary: a.vary,
@@ -590,7 +607,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
                 request: sweep::SweepRequest {
                     scene: spec.scene,
                     tasks: spec.tasks,
-                    grasps: spec.grasps,
+                    grasps: spec.grasps.to_string(),
                     gravity: spec.gravity,
                     grasp_model: a.grasp_model,
                     allow_large: spec.limits.allow_large,

@@ -195,6 +195,11 @@ fn every_path_a_test_names_is_in_the_repository() {
                 if !named || literal.contains('{') || literal.ends_with('/') || literal.contains("no_such") {
                     continue;
                 }
+                // `FILE:IDS` (a `--grasps` selection) names FILE.
+                let literal = match literal.rsplit_once(':') {
+                    Some((file, _)) if file.ends_with(".csv") || file.ends_with(".json") => file,
+                    _ => literal,
+                };
                 assert!(!literal.contains(".."), "{}:{}: {literal} leaves the repository", path.display(), n + 1);
                 assert!(repo(literal).exists(), "{}:{}: {literal} does not exist", path.display(), n + 1);
                 checked += 1;

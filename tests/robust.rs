@@ -400,8 +400,13 @@ fn the_paper_matched_scene_agrees_with_seven_claims() {
         (2, "tme", 2),
         (2, "tem", 1),
     ];
-    let inputs =
-        postgrasp::pipeline::Inputs { grasps: setup.scene.grasps.clone(), setup, tasks, limits: Default::default() };
+    let inputs = postgrasp::pipeline::Inputs {
+        grasps: setup.scene.grasps.clone(),
+        grasp_set: "scene".into(),
+        setup,
+        tasks,
+        limits: Default::default(),
+    };
     let outcomes =
         postgrasp::pipeline::evaluate_all(&inputs, postgrasp::metrics::selection::Norm::Integral, &|_, _| Ok(()))
             .unwrap();
@@ -421,6 +426,7 @@ fn the_paper_matched_scene_agrees_with_seven_claims() {
     // The nominal scene (gravity on) agrees with two.
     let nominal = postgrasp::pipeline::Inputs {
         grasps: inputs.grasps.clone(),
+        grasp_set: "scene".into(),
         setup: common::paper_setup(None),
         tasks: common::paper_tasks(),
         limits: Default::default(),

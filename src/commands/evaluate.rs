@@ -39,7 +39,7 @@ pub fn run(opts: &EvaluateOptions) -> anyhow::Result<()> {
     let pb = progress_bar(total, opts.quiet || opts.json, "evaluating");
     let joints = inputs.setup.chain.joint_names();
     let outcomes = evaluate_all(&inputs, opts.norm, &|task, run| {
-        write_waypoints(&opts.out, &joints, task, run)?;
+        write_waypoints(&opts.out, &inputs, &joints, task, run)?;
         pb.inc(1);
         Ok(())
     })?;
@@ -75,9 +75,15 @@ pub fn run(opts: &EvaluateOptions) -> anyhow::Result<()> {
 }
 
 /// `waypoints/<task>_gNN.csv` of a finished run (none for a run that did not get that far).
-pub(crate) fn write_waypoints(out: &Path, joints: &[&str], task: &Task, run: &RunResult) -> anyhow::Result<()> {
+pub(crate) fn write_waypoints(
+    out: &Path,
+    inputs: &Inputs,
+    joints: &[&str],
+    task: &Task,
+    run: &RunResult,
+) -> anyhow::Result<()> {
     if !run.waypoints.is_empty() {
-        let path = out.join("waypoints").join(format!("{}_g{:02}.csv", task.name, run.grasp));
+        let path = out.join("waypoints").join(format!("{}.csv", inputs.stem_of(&task.name, run.grasp)));
         write_atomic(&path, |w| csv::waypoints(w, joints, run))?;
     }
     Ok(())

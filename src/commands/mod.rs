@@ -105,3 +105,39 @@ pub(crate) fn or_stopped<T>(r: Result<T, crate::error::Error>, message: &str) ->
         e => e.into(),
     })
 }
+
+/// The digests of every file the inputs were read from: the scene, the tasks,
+/// the candidate file of `selection`, the `extra` files (name, text) and the
+/// URDF; a shard carries them so `merge` refuses shards of other inputs.
+pub(crate) fn input_digests(
+    inputs: &crate::pipeline::Inputs,
+    selection: &crate::planning::GraspSelection,
+    extra: Vec<(String, String)>,
+) -> anyhow::Result<Vec<(String, u64)>> {
+    let mut texts = vec![(inputs.setup.scene.source.clone(), inputs.setup.scene.source_text.clone())];
+    texts.extend(inputs.tasks.iter().map(|t| (t.source.clone(), t.source_text.clone())));
+    if let crate::planning::GraspSource::File(p) = &selection.source {
+        let text = crate::planning::candidates::read_candidate_text(p, &inputs.limits)?;
+        texts.push((p.display().to_string(), text));
+    }
+    texts.extend(extra);
+    let named: Vec<(String, &str)> = texts.iter().map(|(n, t)| (n.clone(), t.as_str())).collect();
+    let mut digests = crate::pipeline::shard::input_digests(&named);
+    digests.push(inputs.setup.urdf_digest.clone());
+    Ok(digests)
+}
+
+/// The grip objective needs the scene's grip model (`[gripper]` force and friction).
+pub(crate) fn check_grip_objective(
+    objectives: &[crate::metrics::selection::Objective],
+    inputs: &crate::pipeline::Inputs,
+) -> Result<(), crate::error::BadInput> {
+    if objectives.contains(&crate::metrics::selection::Objective::Grip) && inputs.setup.scene.gripper.grip().is_none() {
+        let names = objectives.iter().map(|o| o.name()).collect::<Vec<_>>().join(",");
+        return Err(crate::error::BadInput(format!(
+            "--objectives {names}: the grip objective needs [gripper] force and friction in the scene {}",
+            inputs.setup.scene.source
+        )));
+    }
+    Ok(())
+}

@@ -17,7 +17,6 @@ use crate::pipeline::feasibility::CandidateOutcome;
 use crate::pipeline::selection::{evaluate_candidates, pareto_report, ParetoReport, ReportContext};
 use crate::pipeline::shard::{self, Shard};
 use crate::pipeline::{interrupt, InputSpec, Inputs};
-use crate::planning::candidates::load_candidate_file;
 use crate::planning::{Grasp, GraspSelection, Limits};
 
 /// Everything that decides `pareto`'s outputs (what every shard of a split shares).
@@ -68,14 +67,10 @@ fn prepare(r: &ParetoRequest) -> anyhow::Result<Prepared> {
     let weights = check_weights(&r.objectives, r.weights.as_deref()).map_err(BadInput)?;
     let limits = Limits { allow_large: r.allow_large, ..Limits::default() };
     let selection: GraspSelection = r.grasps.parse().map_err(|e: String| BadInput(format!("--grasps: {e}")))?;
-    let numbers = match &selection {
-        GraspSelection::Scene(n) => n.clone(),
-        _ => None,
-    };
     let spec = InputSpec {
         scene: r.scene.clone(),
         tasks: vec![r.task.clone()],
-        grasps: numbers,
+        grasps: selection.clone(),
         gravity: r.gravity,
         grasp_model: None,
         limits,
@@ -84,24 +79,9 @@ fn prepare(r: &ParetoRequest) -> anyhow::Result<Prepared> {
     if let Some(i) = r.integrator {
         inputs.setup.scene.ik.integrator = i;
     }
-    if r.objectives.contains(&Objective::Grip) && inputs.setup.scene.gripper.grip().is_none() {
-        let names = r.objectives.iter().map(|o| o.name()).collect::<Vec<_>>().join(",");
-        anyhow::bail!(BadInput(format!(
-            "--objectives {names}: the grip objective needs [gripper] force and friction in the scene {}",
-            inputs.setup.scene.source
-        )));
-    }
-    let (grasps, grasp_set) = candidates(&inputs, &selection, &limits)?;
-    let mut texts = vec![
-        (inputs.setup.scene.source.clone(), inputs.setup.scene.source_text.clone()),
-        (inputs.tasks[0].source.clone(), inputs.tasks[0].source_text.clone()),
-    ];
-    if let GraspSelection::File(p) = &selection {
-        let text = crate::planning::candidates::read_candidate_text(p, &limits)?;
-        texts.push((p.display().to_string(), text));
-    }
-    let mut digests = shard::input_digests(&texts.iter().map(|(n, t)| (n.clone(), t.as_str())).collect::<Vec<_>>());
-    digests.push(inputs.setup.urdf_digest.clone());
+    super::check_grip_objective(&r.objectives, &inputs)?;
+    let (grasps, grasp_set) = (std::mem::take(&mut inputs.grasps), inputs.grasp_set.clone());
+    let digests = super::input_digests(&inputs, &selection, Vec::new())?;
     Ok(Prepared { inputs, grasps, grasp_set, objectives: r.objectives.clone(), weights, digests })
 }
 
@@ -176,6 +156,7 @@ fn finish(p: &Prepared, outcomes: &[CandidateOutcome], out: &Path, quiet: bool) 
     let json_path = dir.join(format!("{stem}.json"));
     write_bytes(&json_path, json::to_pretty(&report)?.as_bytes())?;
     write_atomic(&dir.join(format!("{stem}.csv")), |w| csv::pareto_candidates(w, &report))?;
+    write_atomic(&dir.join(format!("{stem}_chosen.csv")), |w| csv::chosen_candidates(w, &report))?;
     for (kind, fig) in figures(&report, setup.scene.object.size.into()) {
         let fig = fig.map_err(|e| anyhow::anyhow!("drawing the Pareto {kind} figure: {e}"))?;
         write_figure(&dir, &format!("{stem}_{kind}"), &fig)?;
@@ -184,35 +165,6 @@ fn finish(p: &Prepared, outcomes: &[CandidateOutcome], out: &Path, quiet: bool) 
         print!("{}", markdown::pareto_text(&report, task, &json_path));
     }
     Ok(())
-}
-
-/// The candidates `selection` names (the inputs' grasps for the scene's) and
-/// the set's name in reports; an error for an empty set or one beyond the limits.
-pub(crate) fn candidates(
-    inputs: &Inputs,
-    selection: &GraspSelection,
-    limits: &Limits,
-) -> anyhow::Result<(Vec<Grasp>, String)> {
-    let (grasps, grasp_set): (Vec<Grasp>, String) = match selection {
-        GraspSelection::Scene(_) => (inputs.grasps.clone(), "scene".into()),
-        GraspSelection::Dense => {
-            let scene = &inputs.setup.scene;
-            let n = scene.grasp_space.count(&scene.object.size, scene.gripper.finger[0]);
-            let field = format!("{}: grasp_space.spacing", scene.source);
-            limits.check_input(&field, "dense candidates", n, limits.candidates)?;
-            let Some(grasps) = scene.dense_grasps_until(interrupt::requested) else {
-                anyhow::bail!(Interrupted(format!("interrupted while making {n} dense candidates: nothing written")));
-            };
-            (grasps, "dense".into())
-        }
-        GraspSelection::File(p) => {
-            (load_candidate_file(p, inputs.setup.scene.pregrasp_height, limits)?, p.display().to_string())
-        }
-    };
-    if grasps.is_empty() {
-        anyhow::bail!(BadInput("--grasps: the candidate set is empty (check [grasp_space] of the scene)".into()));
-    }
-    Ok((grasps, grasp_set))
 }
 
 /// The objective-space projections, parallel coordinates and the candidates on the object.

@@ -108,21 +108,17 @@ fn read_text(p: &Path) -> Result<String, BadInput> {
 pub fn prepare(request: &RobustRequest) -> anyhow::Result<Study> {
     let limits = Limits { allow_large: request.allow_large, ..Limits::default() };
     let selection: GraspSelection = request.grasps.parse().map_err(|e: String| BadInput(format!("--grasps: {e}")))?;
-    let numbers = match &selection {
-        GraspSelection::Scene(n) => n.clone(),
-        _ => None,
-    };
     let spec = InputSpec {
         scene: request.scene.clone(),
         tasks: request.tasks.clone(),
-        grasps: numbers,
+        grasps: selection.clone(),
         gravity: None,
         grasp_model: None,
         limits,
     };
     let mut inputs = Inputs::load(&spec)?;
     inputs.setup.scene.ik.integrator = request.integrator.unwrap_or(Integrator::Taylor);
-    let (grasps, grasp_set) = crate::commands::pareto::candidates(&inputs, &selection, &limits)?;
+    let (grasps, grasp_set) = (inputs.grasps.clone(), inputs.grasp_set.clone());
     let vary = parse_vary(&request.vary).map_err(|e| BadInput(format!("--vary: {e}")))?;
     if !(1..=65_536).contains(&request.samples) {
         anyhow::bail!(BadInput(format!(
@@ -135,23 +131,12 @@ pub fn prepare(request: &RobustRequest) -> anyhow::Result<Study> {
     if dims > 256 {
         anyhow::bail!(BadInput(format!("--vary: {dims} design dimensions, the Sobol design has 256")));
     }
-    let names = request.objectives.iter().map(|o| o.name()).collect::<Vec<_>>().join(",");
     let weights = check_weights(&request.objectives, request.weights.as_deref()).map_err(BadInput)?;
     let grip = inputs.setup.scene.gripper.grip().is_some();
-    if request.objectives.contains(&Objective::Grip) && !grip {
-        anyhow::bail!(BadInput(format!(
-            "--objectives {names}: the grip objective needs [gripper] force and friction in the scene {}",
-            inputs.setup.scene.source
-        )));
-    }
+    super::check_grip_objective(&request.objectives, &inputs)?;
     let work = (request.samples + 1) * inputs.tasks.len() * grasps.len();
     limits.check_input("--samples x tasks x grasps", "pipeline runs", work as f64, limits.candidates * 100)?;
-    let mut texts: Vec<(String, String)> =
-        vec![(inputs.setup.scene.source.clone(), inputs.setup.scene.source_text.clone())];
-    texts.extend(inputs.tasks.iter().map(|t| (t.source.clone(), t.source_text.clone())));
-    if let GraspSelection::File(p) = &selection {
-        texts.push((p.display().to_string(), read_text(p)?));
-    }
+    let mut extra = Vec::new();
     let claims = match &request.claims {
         Some(p) => {
             let text = read_text(p)?;
@@ -171,13 +156,12 @@ pub fn prepare(request: &RobustRequest) -> anyhow::Result<Study> {
                     anyhow::bail!(BadInput(format!("{}: a grip claim needs the scene's grip model", p.display())));
                 }
             }
-            texts.push((p.display().to_string(), text));
+            extra.push((p.display().to_string(), text));
             Some((f.description, f.claims))
         }
         None => None,
     };
-    let mut digests = shard::input_digests(&texts.iter().map(|(n, t)| (n.clone(), t.as_str())).collect::<Vec<_>>());
-    digests.push(inputs.setup.urdf_digest.clone());
+    let digests = super::input_digests(&inputs, &selection, extra)?;
     let units = units(&vary, joints, request.samples, request.seed);
     Ok(Study { request: request.clone(), inputs, grasps, grasp_set, vary, units, weights, claims, digests })
 }

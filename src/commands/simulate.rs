@@ -17,8 +17,8 @@ pub struct SimulateOptions {
     pub scene: Option<PathBuf>,
     /// Task file.
     pub task: PathBuf,
-    /// Grasp number of the scene.
-    pub grasp: usize,
+    /// The one grasp to simulate.
+    pub grasps: crate::planning::GraspSelection,
     /// Output directory.
     pub out: PathBuf,
     /// Write the MCAP recording.
@@ -36,12 +36,20 @@ pub fn run(opts: &SimulateOptions) -> anyhow::Result<()> {
     let spec = InputSpec {
         scene: opts.scene.clone(),
         tasks: vec![opts.task.clone()],
-        grasps: Some(vec![opts.grasp]),
+        grasps: opts.grasps.clone(),
         gravity: None,
         grasp_model: opts.grasp_model,
         limits: opts.limits,
     };
     let inputs = Inputs::load(&spec)?;
+    if inputs.grasps.len() != 1 {
+        anyhow::bail!(crate::error::BadInput(format!(
+            "--grasps {}: simulate runs one grasp, this names {} (pick one: {}:ID)",
+            opts.grasps,
+            inputs.grasps.len(),
+            crate::planning::GraspSelection { ids: None, ..opts.grasps.clone() }
+        )));
+    }
     inputs.check_simulation(SimOptions::default().world.dt)?;
     let subs: &[&str] = if opts.step_logs { &["sim"] } else { &[] };
     let _lock = prepare_out_dir(&opts.out, subs)?;
@@ -60,7 +68,7 @@ pub fn run(opts: &SimulateOptions) -> anyhow::Result<()> {
     }
     write_layout(&inputs, &simulated, &opts.out)?;
     print!("{}", markdown::sim_comparison_table(&summaries));
-    let stem = format!("{}_g{:02}", task.name, grasp.number);
+    let stem = inputs.stem(&task.name, grasp);
     if opts.step_logs {
         println!("wrote {}", opts.out.join("sim").join(format!("{stem}.csv")).display());
     }

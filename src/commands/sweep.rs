@@ -27,8 +27,8 @@ pub struct SweepRequest {
     pub scene: Option<PathBuf>,
     /// Task files (empty: the embedded paper tasks).
     pub tasks: Vec<PathBuf>,
-    /// Grasp numbers (`None`: all).
-    pub grasps: Option<Vec<usize>>,
+    /// The grasps, as `--grasps` takes them (`paper`, `paper:1,4`, `dense:..`, a file).
+    pub grasps: String,
     /// Override of the scene's gravity.
     pub gravity: Option<bool>,
     /// Override of the scene's grasp model.
@@ -42,15 +42,15 @@ pub struct SweepRequest {
 }
 
 impl SweepRequest {
-    fn spec(&self) -> InputSpec {
-        InputSpec {
+    fn spec(&self) -> anyhow::Result<InputSpec> {
+        Ok(InputSpec {
             scene: self.scene.clone(),
             tasks: self.tasks.clone(),
-            grasps: self.grasps.clone(),
+            grasps: self.grasps.parse().map_err(|e: String| BadInput(format!("--grasps: {e}")))?,
             gravity: self.gravity,
             grasp_model: self.grasp_model,
             limits: Limits { allow_large: self.allow_large, ..Limits::default() },
-        }
+        })
     }
 }
 
@@ -107,7 +107,7 @@ pub(crate) fn simulate_all(
             let (t, g) = pairs[unit];
             let (task, grasp) = (&inputs.tasks[t], &inputs.grasps[g]);
             let r = simulate_run(setup, task, grasp, &SimOptions::default())?;
-            let stem = format!("{}_g{:02}", task.name, grasp.number);
+            let stem = inputs.stem(&task.name, grasp);
             if !r.log.is_empty() {
                 if outputs.step_logs {
                     write_atomic(&out.join("sim").join(format!("{stem}.csv")), |w| csv::sim_steps(w, &joints, &r))?;
@@ -175,7 +175,7 @@ pub(crate) fn write_simulation_report(
         let title = format!("{} grasp {}: applied torque (simulation) vs analytic feed-forward", tr.task, tr.grasp);
         let fig = plots::torque_comparison(&title, &joints, &tr.t, &tr.applied, &tr.analytic)
             .map_err(|e| anyhow::anyhow!("drawing the torque comparison: {e}"))?;
-        let stem = format!("sim_torques_{}_g{:02}", tr.task, tr.grasp);
+        let stem = format!("sim_torques_{}", inputs.stem_of(&tr.task, tr.grasp));
         write_figure(&report, &stem, &fig)?;
         figure = Some((title, stem));
     }
@@ -211,7 +211,7 @@ fn listed_files(
 }
 
 fn load(request: &SweepRequest) -> anyhow::Result<(Inputs, Vec<(String, u64)>)> {
-    let inputs = Inputs::load(&request.spec())?;
+    let inputs = Inputs::load(&request.spec()?)?;
     inputs.check_simulation(SimOptions::default().world.dt)?;
     let mut texts = vec![(inputs.setup.scene.source.clone(), inputs.setup.scene.source_text.clone())];
     texts.extend(inputs.tasks.iter().map(|t| (t.source.clone(), t.source_text.clone())));
@@ -223,7 +223,7 @@ fn load(request: &SweepRequest) -> anyhow::Result<(Inputs, Vec<(String, u64)>)> 
 /// The per-run files of one (task, grasp) that `request` writes, relative to the output directory.
 fn run_files(request: &SweepRequest, inputs: &Inputs, unit: usize) -> Vec<PathBuf> {
     let (t, g) = inputs.pairs()[unit];
-    let stem = format!("{}_g{:02}", inputs.tasks[t].name, inputs.grasps[g].number);
+    let stem = inputs.stem(&inputs.tasks[t].name, &inputs.grasps[g]);
     let mut files = vec![PathBuf::from("waypoints").join(format!("{stem}.csv"))];
     if request.step_logs {
         files.push(PathBuf::from("sim").join(format!("{stem}.csv")));
@@ -255,7 +255,7 @@ pub fn run(opts: &SweepOptions) -> anyhow::Result<()> {
     let pb = progress_bar(2 * selected.len() as u64, opts.quiet, "sweep");
     let joints = inputs.setup.chain.joint_names();
     let runs = evaluate_pairs(&inputs, &selected, &|task, run| {
-        write_waypoints(&opts.out, &joints, task, run)?;
+        write_waypoints(&opts.out, &inputs, &joints, task, run)?;
         pb.inc(1);
         Ok(())
     })?;

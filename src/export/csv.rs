@@ -325,3 +325,29 @@ pub fn claims(w: &mut dyn Write, c: &crate::commands::robust::ClaimsReport) -> s
     }
     wr.flush()
 }
+
+/// The chosen grasps of a Pareto report (the front, the weighted-sum choice and
+/// the knee) as a candidate file that `--grasps FILE` reads back as they are:
+/// `id,x,y,z,qx,qy,qz,qw` with each candidate's label as its id, in candidate
+/// order, preceded by `#` lines saying which is which.
+pub fn chosen_candidates(w: &mut dyn Write, report: &ParetoReport) -> std::io::Result<()> {
+    let label = |n: usize| report.candidates.iter().find(|c| c.grasp == n).map_or(String::new(), |c| c.label.clone());
+    let names: Vec<&str> = report.objectives.iter().map(|o| o.name()).collect();
+    writeln!(w, "# postgrasp pareto: the chosen grasps of {} from {}", report.task, report.grasp_set)?;
+    writeln!(w, "# objectives {} with weights {:?}", names.join(","), report.weights)?;
+    let front: Vec<String> = report.front.iter().map(|&n| label(n)).collect();
+    writeln!(w, "# front ({}): {}", front.len(), front.join("; "))?;
+    writeln!(w, "# weighted-sum choice: {}", report.weighted_sum_choice.map_or("none".into(), label))?;
+    writeln!(w, "# knee: {}", report.knee.map_or("none".into(), label))?;
+    writeln!(w, "# tool pose in the object frame (m; quaternion qx,qy,qz,qw): postgrasp sweep --grasps THIS_FILE")?;
+    let mut wr = csv::Writer::from_writer(w);
+    wr.write_record(["id", "x", "y", "z", "qx", "qy", "qz", "qw"])?;
+    let chosen =
+        |n: usize| report.front.contains(&n) || report.weighted_sum_choice == Some(n) || report.knee == Some(n);
+    for c in report.candidates.iter().filter(|c| chosen(c.grasp)) {
+        let mut row = vec![c.label.clone()];
+        row.extend(c.position_in_object.iter().chain(&c.quaternion_in_object).map(|x| fmt_f64(*x)));
+        wr.write_record(&row)?;
+    }
+    wr.flush()
+}

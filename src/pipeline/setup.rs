@@ -9,7 +9,10 @@ use crate::error::{BadInput, Error};
 use crate::metrics::grip::corner_radius;
 use crate::metrics::{GripModel, PadContact};
 use crate::model::{Chain, ChainOptions, Payload, RobotTree, STANDARD_GRAVITY};
-use crate::planning::{defaults, field_err, Grasp, GraspModel, Limits, Scene, Task};
+use crate::planning::candidates::{load_candidate_file, pick};
+use crate::planning::{
+    defaults, field_err, file_safe, Grasp, GraspModel, GraspSelection, GraspSource, Limits, Scene, Task,
+};
 use crate::spatial::Pose;
 
 /// The loaded robot and scene every run of a sweep shares.
@@ -135,8 +138,8 @@ pub struct InputSpec {
     pub scene: Option<PathBuf>,
     /// Task files (empty: the embedded paper tasks).
     pub tasks: Vec<PathBuf>,
-    /// Grasp numbers of the scene (`None`: all).
-    pub grasps: Option<Vec<usize>>,
+    /// The candidates: the scene's grasps, the dense set or a file, all or some.
+    pub grasps: GraspSelection,
     /// Override of the scene's gravity setting.
     pub gravity: Option<bool>,
     /// Override of the scene's `[gripper] model`.
@@ -152,8 +155,10 @@ pub struct Inputs {
     pub setup: Setup,
     /// The tasks, in the order given.
     pub tasks: Vec<Task>,
-    /// The scene's grasps selected, in the order given.
+    /// The grasps selected, in the order given.
     pub grasps: Vec<Grasp>,
+    /// The set they come from in reports: `scene`, `dense` or the candidate file.
+    pub grasp_set: String,
     /// The bounds the inputs were checked against.
     pub limits: Limits,
 }
@@ -175,8 +180,8 @@ impl Inputs {
         let setup = Setup::new(scene, spec.gravity)?;
         let tasks = load_tasks(&spec.tasks)?;
         check_waypoints(&setup.scene, &tasks, &spec.limits)?;
-        let grasps = select_grasps(&setup.scene, spec.grasps.as_deref())?;
-        Ok(Inputs { setup, tasks, grasps, limits: spec.limits })
+        let (grasps, grasp_set) = resolve_grasps(&setup.scene, &spec.grasps, &spec.limits)?;
+        Ok(Inputs { setup, tasks, grasps, grasp_set, limits: spec.limits })
     }
 
     /// Check the control steps a simulated run of each task implies at time step `dt`.
@@ -192,6 +197,32 @@ impl Inputs {
             )?;
         }
         Ok(())
+    }
+
+    /// Whether the grasps are the scene's own (`[grasps]`, the paper's).
+    #[must_use]
+    pub fn scene_grasps(&self) -> bool {
+        self.grasp_set == "scene"
+    }
+
+    /// The name of a run's files: `<task>_gNN` for the scene's grasps,
+    /// `<task>_<label>` (made [`file_safe`]) for any other set.
+    #[must_use]
+    pub fn stem(&self, task: &str, grasp: &Grasp) -> String {
+        if self.scene_grasps() {
+            format!("{task}_g{:02}", grasp.number)
+        } else {
+            format!("{task}_{}", file_safe(&grasp.label))
+        }
+    }
+
+    /// [`Inputs::stem`] of the grasp numbered `number` (a run's `grasp`).
+    #[must_use]
+    pub fn stem_of(&self, task: &str, number: usize) -> String {
+        match self.grasps.iter().find(|g| g.number == number) {
+            Some(g) => self.stem(task, g),
+            None => format!("{task}_g{number:02}"),
+        }
     }
 
     /// Every (task index, grasp index) pair, task-major: the order of every sweep's results.
@@ -236,22 +267,49 @@ pub fn load_tasks(paths: &[PathBuf]) -> anyhow::Result<Vec<Task>> {
     Ok(tasks)
 }
 
-/// The scene's grasps with the given numbers (each once, in the order given), or all.
-pub fn select_grasps(scene: &Scene, numbers: Option<&[usize]>) -> Result<Vec<Grasp>, BadInput> {
-    let all = &scene.grasps;
-    let Some(list) = numbers else { return Ok(all.clone()) };
-    let mut out: Vec<Grasp> = Vec::new();
-    for &n in list {
-        let g = all.iter().find(|g| g.number == n).ok_or_else(|| {
-            BadInput(format!(
-                "there is no grasp {n}: the scene {} defines grasps 1..{} (grasps count from 1)",
-                scene.source,
-                all.len()
-            ))
-        })?;
-        if !out.iter().any(|x| x.number == n) {
-            out.push(g.clone());
+/// The grasps `selection` names and the set's name in reports (`scene`,
+/// `dense` or the file); an error for an empty set, one beyond the limits, an
+/// id that names no grasp, or two labels that make one file name.
+pub fn resolve_grasps(
+    scene: &Scene,
+    selection: &GraspSelection,
+    limits: &Limits,
+) -> anyhow::Result<(Vec<Grasp>, String)> {
+    let (all, set, described): (std::borrow::Cow<[Grasp]>, String, String) = match &selection.source {
+        GraspSource::Scene => (scene.grasps.as_slice().into(), "scene".into(), format!("the scene {}", scene.source)),
+        GraspSource::Dense => {
+            let n = scene.grasp_space.count(&scene.object.size, scene.gripper.finger[0]);
+            let field = format!("{}: grasp_space.spacing", scene.source);
+            limits.check_input(&field, "dense candidates", n, limits.candidates)?;
+            let Some(grasps) = scene.dense_grasps_until(crate::pipeline::interrupt::requested) else {
+                anyhow::bail!(crate::error::Interrupted(format!(
+                    "interrupted while making {n} dense candidates: nothing written"
+                )));
+            };
+            (grasps.into(), "dense".into(), format!("the dense set of {}", scene.source))
         }
+        GraspSource::File(p) => {
+            let grasps = load_candidate_file(p, scene.pregrasp_height, limits)?;
+            let mut stems: std::collections::HashMap<String, &str> = std::collections::HashMap::new();
+            for g in &grasps {
+                if let Some(other) = stems.insert(file_safe(&g.label), &g.label) {
+                    anyhow::bail!(BadInput(format!(
+                        "{}: ids '{other}' and '{}' make the same file name '{}': rename one",
+                        p.display(),
+                        g.label,
+                        file_safe(&g.label)
+                    )));
+                }
+            }
+            (grasps.into(), p.display().to_string(), p.display().to_string())
+        }
+    };
+    let grasps = match &selection.ids {
+        None => all.into_owned(),
+        Some(ids) => pick(&all, ids, &described).map_err(BadInput)?,
+    };
+    if grasps.is_empty() {
+        anyhow::bail!(BadInput("--grasps: the candidate set is empty (check [grasp_space] of the scene)".into()));
     }
-    Ok(out)
+    Ok((grasps, set))
 }

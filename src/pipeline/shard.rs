@@ -67,8 +67,9 @@ impl Shard {
 }
 
 /// The format tag of shard files (2: a SHA-256 trailer, the URDF among the
-/// inputs, a sweep's per-run files listed with their digests).
-pub const FORMAT: &str = "postgrasp shard 2";
+/// inputs, a sweep's per-run files listed with their digests; 3: a sweep's
+/// grasps as a `--grasps` selection, any set, not numbers of the scene's).
+pub const FORMAT: &str = "postgrasp shard 3";
 
 /// The bytes between a shard file's payload and its SHA-256.
 pub const TRAILER: &[u8; 8] = b"PGSHA256";

@@ -22,33 +22,162 @@ use crate::planning::grasp::Grasp;
 use crate::planning::limits::Limits;
 use crate::spatial::{pose_from_xyz_rpy, Pose};
 
-/// Which candidates to evaluate.
-#[derive(Clone, Debug, PartialEq)]
-pub enum GraspSelection {
-    /// The scene's `[grasps]` (the paper's 10), all or the listed numbers.
-    Scene(Option<Vec<usize>>),
+/// Where candidates come from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum GraspSource {
+    /// The scene's `[grasps]` (the paper's 10).
+    Scene,
     /// The dense set of the scene's `[grasp_space]`.
     Dense,
-    /// A candidate file.
+    /// A candidate file (`.csv` or `.json`).
     File(std::path::PathBuf),
+}
+
+/// Which candidates to run: `SOURCE[:IDS]` on the command line (`--grasps`).
+///
+/// SOURCE is `paper` (or `scene`: the scene's `[grasps]`), `dense` or a
+/// candidate file; IDS a comma-separated list of labels or 1-based positions
+/// in that set. A bare list of numbers (`1,4`) means `paper:1,4`. An id is
+/// looked up first as a label (as written, or in its file-safe form
+/// [`file_safe`], so `dense:top_close-x+_y=-0.035` names
+/// `top close-x+ y=-0.035`), then as a position.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GraspSelection {
+    /// The candidate set.
+    pub source: GraspSource,
+    /// The ids picked from it (`None`: all of it), in the order given.
+    pub ids: Option<Vec<String>>,
+}
+
+impl Default for GraspSelection {
+    /// The scene's grasps, all of them.
+    fn default() -> GraspSelection {
+        GraspSelection::scene()
+    }
+}
+
+impl GraspSelection {
+    /// The scene's grasps, all of them.
+    #[must_use]
+    pub fn scene() -> GraspSelection {
+        GraspSelection { source: GraspSource::Scene, ids: None }
+    }
+
+    /// The scene's grasps with these numbers.
+    #[must_use]
+    pub fn scene_numbers(numbers: &[usize]) -> GraspSelection {
+        GraspSelection { source: GraspSource::Scene, ids: Some(numbers.iter().map(usize::to_string).collect()) }
+    }
 }
 
 impl std::str::FromStr for GraspSelection {
     type Err = String;
-    /// `paper`, `dense`, a comma-separated list of the scene's grasp numbers, or a file path.
+    /// `paper`, `dense`, a candidate file, each with an optional `:IDS`, or a
+    /// comma-separated list of the scene's grasp numbers.
     fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "paper" | "scene" => Ok(GraspSelection::Scene(None)),
-            "dense" => Ok(GraspSelection::Dense),
-            _ if !s.is_empty() && s.chars().all(|c| c.is_ascii_digit() || c == ',' || c == ' ') => {
-                let nums: Result<Vec<usize>, _> =
-                    s.split(',').filter(|t| !t.trim().is_empty()).map(|t| t.trim().parse::<usize>()).collect();
-                nums.map(|n| GraspSelection::Scene(Some(n))).map_err(|e| format!("'{s}': {e}"))
+        let s = s.trim();
+        let list = |ids: &str| -> Result<Vec<String>, String> {
+            let ids: Vec<String> = ids.split(',').map(|t| t.trim().to_string()).collect();
+            if ids.iter().any(String::is_empty) {
+                return Err(format!("'{s}': an empty id in the list (ids are separated by single commas)"));
             }
-            _ if s.ends_with(".csv") || s.ends_with(".json") => Ok(GraspSelection::File(s.into())),
-            _ => Err(format!("'{s}' is none of paper, dense, a list of grasp numbers, or a .csv/.json candidate file")),
+            Ok(ids)
+        };
+        if !s.is_empty() && s.chars().all(|c| c.is_ascii_digit() || c == ',' || c == ' ') {
+            return Ok(GraspSelection { source: GraspSource::Scene, ids: Some(list(s)?) });
+        }
+        let keyword = |k: &str| match k {
+            "paper" | "scene" => Some(GraspSource::Scene),
+            "dense" => Some(GraspSource::Dense),
+            _ => None,
+        };
+        let is_file = |p: &str| {
+            let l = p.to_ascii_lowercase();
+            l.ends_with(".csv") || l.ends_with(".json")
+        };
+        if let Some(source) = keyword(s) {
+            return Ok(GraspSelection { source, ids: None });
+        }
+        if is_file(s) {
+            return Ok(GraspSelection { source: GraspSource::File(s.into()), ids: None });
+        }
+        if let Some((head, ids)) = s.rsplit_once(':') {
+            let source = match keyword(head) {
+                Some(k) => Some(k),
+                None if is_file(head) => Some(GraspSource::File(head.into())),
+                None => None,
+            };
+            if let Some(source) = source {
+                return Ok(GraspSelection { source, ids: Some(list(ids)?) });
+            }
+        }
+        Err(format!(
+            "'{s}' is none of paper, dense, a .csv/.json candidate file (each optionally :ID,ID,...), or a list of grasp numbers"
+        ))
+    }
+}
+
+impl std::fmt::Display for GraspSelection {
+    /// The selection as `--grasps` takes it (`FromStr` reads it back).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.source {
+            GraspSource::Scene => write!(f, "paper")?,
+            GraspSource::Dense => write!(f, "dense")?,
+            GraspSource::File(p) => write!(f, "{}", p.display())?,
+        }
+        if let Some(ids) = &self.ids {
+            write!(f, ":{}", ids.join(","))?;
+        }
+        Ok(())
+    }
+}
+
+/// A label as a file name and a word to type: every character but ASCII
+/// letters, digits and `-+=._` becomes `_` (`top close-x+ y=-0.035` ->
+/// `top_close-x+_y=-0.035`).
+#[must_use]
+pub fn file_safe(label: &str) -> String {
+    let s: String =
+        label.chars().map(|c| if c.is_ascii_alphanumeric() || "-+=._".contains(c) { c } else { '_' }).collect();
+    if s.is_empty() || s.starts_with('.') {
+        format!("_{s}")
+    } else {
+        s
+    }
+}
+
+/// The grasps of `all` that `ids` name (labels, their file-safe forms, or
+/// 1-based positions), each once, in the order given; an error names the
+/// first id that names none, and `set` (how the set is called in messages).
+pub fn pick(all: &[Grasp], ids: &[String], set: &str) -> Result<Vec<Grasp>, String> {
+    let mut out: Vec<Grasp> = Vec::with_capacity(ids.len());
+    for id in ids {
+        let by_label = all.iter().find(|g| g.label == *id).or_else(|| all.iter().find(|g| file_safe(&g.label) == *id));
+        let g = match by_label {
+            Some(g) => g,
+            None => match id.parse::<usize>() {
+                Ok(n) if (1..=all.len()).contains(&n) => &all[n - 1],
+                Ok(n) => {
+                    return Err(format!(
+                        "there is no grasp {n}: {set} has grasps 1..{} (grasps count from 1)",
+                        all.len()
+                    ))
+                }
+                Err(_) => {
+                    let some: Vec<&str> = all.iter().take(3).map(|g| g.label.as_str()).collect();
+                    return Err(format!(
+                        "no grasp of {set} is labelled '{id}' (its labels are like '{}'; or give a position 1..{})",
+                        some.join("', '"),
+                        all.len()
+                    ));
+                }
+            },
+        };
+        if !out.iter().any(|x| x.number == g.number) {
+            out.push(g.clone());
         }
     }
+    Ok(out)
 }
 
 /// Faces the dense set approaches from (the bottom stands on the table).

@@ -13,7 +13,7 @@ pub mod time_law;
 pub mod trajectory;
 pub mod variation;
 
-pub use candidates::{GraspSelection, GraspSpace};
+pub use candidates::{file_safe, GraspSelection, GraspSource, GraspSpace};
 pub use grasp::Grasp;
 pub use gripper::{GraspModel, Gripper};
 pub use limits::Limits;

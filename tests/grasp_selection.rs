@@ -1,0 +1,165 @@
+//! One grasp selection for every command (issue 24): `--grasps SOURCE[:IDS]`
+//! parsed, resolved to the same grasps by every command, label-named outputs,
+//! and the chosen grasps of `pareto` read back by `pareto` and `sweep`.
+
+mod common;
+
+use common::bin;
+use postgrasp::planning::{file_safe, GraspSelection, GraspSource};
+
+fn parse(s: &str) -> GraspSelection {
+    s.parse().unwrap_or_else(|e| panic!("{s}: {e}"))
+}
+
+#[test]
+fn the_grammar_reads_every_form_and_prints_it_back() {
+    let ids = |v: &[&str]| Some(v.iter().map(|s| s.to_string()).collect::<Vec<_>>());
+    let cases: [(&str, GraspSource, Option<Vec<String>>); 8] = [
+        ("paper", GraspSource::Scene, None),
+        ("scene", GraspSource::Scene, None),
+        ("1,4", GraspSource::Scene, ids(&["1", "4"])),
+        ("paper:1,4", GraspSource::Scene, ids(&["1", "4"])),
+        ("dense", GraspSource::Dense, None),
+        ("dense:top_close-x+_y=-0.035", GraspSource::Dense, ids(&["top_close-x+_y=-0.035"])),
+        ("planner.CSV", GraspSource::File("planner.CSV".into()), None),
+        (
+            "dir:with:colons/planner.json:g7,g9",
+            GraspSource::File("dir:with:colons/planner.json".into()),
+            ids(&["g7", "g9"]),
+        ),
+    ];
+    for (text, source, want) in cases {
+        let s = parse(text);
+        assert_eq!((&s.source, &s.ids), (&source, &want), "{text}");
+        assert_eq!(parse(&s.to_string()), s, "{text} -> {s}");
+    }
+    for bad in ["", "paper:", "paper:1,,2", "nonsense", "planner.txt:3", "dense:a,"] {
+        assert!(bad.parse::<GraspSelection>().is_err(), "'{bad}' was accepted");
+    }
+    assert_eq!(file_safe("top close-x+ y=-0.035"), "top_close-x+_y=-0.035");
+    assert_eq!(file_safe("a/b\\c:d"), "a_b_c_d");
+    assert_eq!(file_safe(".hidden"), "_.hidden");
+}
+
+/// A label, its file-safe form and its position name one grasp: the same run
+/// (equal metrics) through `evaluate`, whichever is typed; outputs are named
+/// by the label.
+#[test]
+fn labels_positions_and_file_safe_forms_name_the_same_grasp() {
+    let dir = tempfile::tempdir().unwrap();
+    let dense_label = "top close-x+ y=-0.035";
+    let mut summaries = Vec::new();
+    for (k, sel) in
+        [format!("dense:{dense_label}"), format!("dense:{}", file_safe(dense_label)), "dense:20".to_string()]
+            .iter()
+            .enumerate()
+    {
+        let out = dir.path().join(format!("e{k}"));
+        let o = bin()
+            .args(["evaluate", "--task", "tasks/task1.toml", "--grasps", sel, "--quiet", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{sel}: {}", String::from_utf8_lossy(&o.stderr));
+        let files: Vec<String> = common::files_under(&out.join("waypoints")).into_keys().collect();
+        summaries.push((files, std::fs::read_to_string(out.join("report/summary.csv")).unwrap()));
+    }
+    let dense = postgrasp::planning::Scene::from_file(&common::repo("scenes/paper.toml")).unwrap().dense_grasps();
+    assert_eq!(dense[19].label, dense_label, "position 20 of the dense set");
+    assert_eq!(summaries[0].0, vec![format!("task1_{}.csv", file_safe(dense_label))]);
+    assert!(summaries.iter().all(|s| s == &summaries[0]), "{summaries:?}");
+}
+
+/// `simulate --grasps FILE:ID` runs a planner's candidate and names its
+/// recording by the id; a selection of more than one grasp is refused.
+#[test]
+fn simulate_runs_a_planners_candidate() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    let o = bin()
+        .args([
+            "simulate",
+            "--task",
+            "tasks/task2.toml",
+            "--grasps",
+            "scenes/example_candidates.csv:top_centre",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mcap = std::fs::read(out.join("task2_top_centre.mcap")).unwrap();
+    common::validate_mcap(&mcap).unwrap();
+    for (sel, says) in [
+        ("dense", "simulate runs one grasp, this names 470"),
+        ("scenes/example_candidates.csv:nope", "no grasp of scenes/example_candidates.csv is labelled 'nope'"),
+        ("paper:11", "there is no grasp 11"),
+    ] {
+        let o = bin()
+            .args(["simulate", "--task", "tasks/task2.toml", "--grasps", sel, "--out"])
+            .arg(dir.path().join("x"))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{sel}: {err}");
+        assert!(err.contains(says), "{sel}: {err}");
+    }
+}
+
+/// `pareto` writes its chosen grasps (front, weighted-sum choice, knee) as a
+/// candidate file; `pareto` on that file finds the same metrics for each
+/// (to 1e-12, the poses going through their shortest decimal form) and the
+/// same front, and `sweep --grasps` simulates them with label-named files.
+#[test]
+fn pareto_chosen_grasps_read_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let first = dir.path().join("p1");
+    let run = |grasps: &str, out: &std::path::Path| {
+        let o = bin()
+            .args(["pareto", "--task", "tasks/task2.toml", "--grasps", grasps, "--quiet", "--out"])
+            .arg(out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{grasps}: {}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_slice::<serde_json::Value>(&std::fs::read(out.join("report/pareto_task2.json")).unwrap())
+            .unwrap()
+    };
+    let a = run("dense", &first);
+    let chosen = first.join("report/pareto_task2_chosen.csv");
+    let b = run(chosen.to_str().unwrap(), &dir.path().join("p2"));
+    let label_of = |r: &serde_json::Value, n: &serde_json::Value| {
+        r["candidates"].as_array().unwrap().iter().find(|c| &c["grasp"] == n).unwrap()["label"].clone()
+    };
+    let front_a: Vec<_> = a["front"].as_array().unwrap().iter().map(|n| label_of(&a, n)).collect();
+    let front_b: Vec<_> = b["front"].as_array().unwrap().iter().map(|n| label_of(&b, n)).collect();
+    assert!(!front_a.is_empty());
+    assert_eq!(front_a, front_b, "the front of the chosen grasps is the front they came from");
+    assert_eq!(label_of(&a, &a["knee"]), label_of(&b, &b["knee"]));
+    for c in b["candidates"].as_array().unwrap() {
+        let o = a["candidates"].as_array().unwrap().iter().find(|x| x["label"] == c["label"]).unwrap();
+        assert_eq!(o["status"], c["status"]);
+        for k in ["h_tov", "h_tme", "h_tem"] {
+            let (x, y) = (o[k].as_f64().unwrap(), c[k].as_f64().unwrap());
+            assert!((x - y).abs() <= 1e-12 * x.abs(), "{}: {k} {x} vs {y}", c["label"]);
+        }
+    }
+    let out = dir.path().join("sweep");
+    let sel = format!("{}:1,2", chosen.display());
+    let o = bin()
+        .args(["sweep", "--task", "tasks/task2.toml", "--grasps", &sel, "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let files: Vec<String> =
+        common::files_under(&out).into_keys().filter(|f| f.ends_with(".mcap") || f.starts_with("waypoints")).collect();
+    let stems: Vec<String> =
+        front_a.iter().take(2).map(|l| format!("task2_{}", file_safe(l.as_str().unwrap()))).collect();
+    for s in &stems {
+        assert!(
+            files.contains(&format!("{s}.mcap")) && files.contains(&format!("waypoints/{s}.csv")),
+            "{s} in {files:?}"
+        );
+    }
+}
