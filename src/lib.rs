@@ -34,6 +34,7 @@ pub mod input;
 pub mod kinematics;
 pub mod metrics;
 pub mod model;
+pub mod output;
 pub mod pipeline;
 pub mod planning;
 pub mod record;

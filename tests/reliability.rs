@@ -111,9 +111,9 @@ fn ctrl_c_during_a_sweep() {
 fn full_disk_is_an_error_naming_the_file() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("summary.json");
-    let tmp = postgrasp::export::tmp_path(&path);
+    let tmp = postgrasp::output::tmp_path(&path);
     std::os::unix::fs::symlink("/dev/full", &tmp).unwrap();
-    let err = postgrasp::export::write_atomic(&path, |w| w.write_all(&[b'x'; 1 << 16])).unwrap_err();
+    let err = postgrasp::output::write_atomic(&path, |w| w.write_all(&[b'x'; 1 << 16])).unwrap_err();
     let msg = err.to_string();
     assert!(msg.contains("summary.json") && msg.contains("No space left"), "{msg}");
     assert!(!path.exists(), "nothing under the final name");

@@ -194,7 +194,7 @@ fn one_run_per_output_folder() {
     let out = dir.path().join("out");
     let args = ["evaluate", "--task", "tasks/task1.toml", "--quiet", "--out"];
     // This test holds the folder as a run would (an OS lock from another process).
-    let held = postgrasp::export::prepare_out_dir(&out, &["report"]).unwrap();
+    let held = postgrasp::output::prepare_out_dir(&out, &["report"]).unwrap();
     let second = bin().args(args).arg(&out).output().unwrap();
     let err = stderr_of(&second);
     assert_eq!(second.status.code(), Some(2), "{err}");

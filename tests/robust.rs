@@ -114,7 +114,7 @@ fn a_half_turn_swaps_the_ends() {
     let v = parse_vary("object.yaw_deg={180}").unwrap();
     let u = units(&v, setup.chain.nv(), 0, 1);
     let Unit::OneAtATime { variant, .. } = &u[1] else { panic!("{u:?}") };
-    let (turned, _) = variant.apply(&setup, &[]);
+    let (turned, _) = setup.varied(variant, &[]);
     let at = |s: &postgrasp::pipeline::Setup, g: usize| {
         (s.scene.object.base_from_object * s.scene.grasps[g].object_from_grasp).translation.vector
     };

@@ -7,8 +7,9 @@ use anyhow::Context;
 use nalgebra::{Translation3, Vector3};
 
 use crate::error::{BadInput, Interrupted};
-use crate::export::{check_output_path, fmt_f64, write_atomic};
+use crate::export::fmt_f64;
 use crate::model::{Chain, ChainOptions, Payload, RobotTree, STANDARD_GRAVITY};
+use crate::output::{check_output_path, write_atomic};
 use crate::pipeline::interrupt;
 use crate::pipeline::states::{count_rows, dynamics_column_count, dynamics_columns, dynamics_table, StateReader};
 use crate::planning::Limits;

@@ -8,8 +8,9 @@ use rayon::prelude::*;
 
 use crate::commands::{progress_bar, write_figure};
 use crate::error::Interrupted;
-use crate::export::{csv, json, markdown, plots, prepare_out_dir, write_atomic, write_bytes};
+use crate::export::{csv, json, markdown, plots};
 use crate::metrics::selection::Norm;
+use crate::output::{prepare_out_dir, write_atomic, write_bytes};
 use crate::pipeline::{evaluate_all, InputSpec, Inputs, RunResult, RunStatus, TaskOutcome};
 use crate::planning::Task;
 

@@ -12,7 +12,8 @@ pub mod sweep;
 
 use std::path::Path;
 
-use crate::export::{plots::Figure, write_bytes, WriteError};
+use crate::export::plots::Figure;
+use crate::output::{write_bytes, WriteError};
 
 /// A terminal progress bar counting `total` runs (hidden when `hidden`).
 #[must_use]

@@ -10,9 +10,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::commands::{progress_bar, write_figure};
 use crate::error::{BadInput, Interrupted};
-use crate::export::{csv, json, markdown, plots, prepare_out_dir, write_atomic, write_bytes};
+use crate::export::{csv, json, markdown, plots};
 use crate::kinematics::ik::Integrator;
 use crate::metrics::selection::{check_weights, Objective};
+use crate::output::{prepare_out_dir, write_atomic, write_bytes};
 use crate::pipeline::feasibility::CandidateOutcome;
 use crate::pipeline::selection::{evaluate_candidates, pareto_report, ParetoReport, ReportContext};
 use crate::pipeline::shard::{self, Shard};

@@ -12,9 +12,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::commands::{progress_bar, write_figure};
 use crate::error::{BadInput, Interrupted};
-use crate::export::{csv, json, plots, prepare_out_dir, write_atomic, write_bytes};
+use crate::export::{csv, json, plots};
 use crate::kinematics::ik::Integrator;
 use crate::metrics::selection::{check_weights, Objective};
+use crate::output::{prepare_out_dir, write_atomic, write_bytes};
+use crate::pipeline::claims::{claims_report, Claim, ClaimsFile};
 use crate::pipeline::robust::{
     evaluate_units, robust_report, units, Feasibility, RobustReport, StudyContext, Unit, UnitResult,
 };
@@ -63,26 +65,6 @@ pub struct RobustOptions {
     pub quiet: bool,
     /// Run only this slice and write a shard file.
     pub shard: Option<Shard>,
-}
-
-/// A claim: on `task`, `objective` is best at `grasp`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Claim {
-    /// Task name (file stem).
-    pub task: String,
-    /// Objective name.
-    pub objective: Objective,
-    /// Grasp number.
-    pub grasp: usize,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ClaimsFile {
-    #[serde(default)]
-    description: String,
-    claims: Vec<Claim>,
 }
 
 /// A study ready to run: inputs, candidates, units, and the digests of every input file.
@@ -282,7 +264,10 @@ fn finish(study: &Study, results: &[UnitResult], out: &Path, quiet: bool) -> any
         write_figure(&dir, &format!("{stem}_spread"), &fig)?;
         all.push(report);
     }
-    let claims = study.claims.as_ref().map(|(d, c)| claims_report(study, results, d, c));
+    let claims = study
+        .claims
+        .as_ref()
+        .map(|(d, c)| claims_report(&study.inputs.tasks, &study.grasps, &study.units, results, d, c));
     if let Some(c) = &claims {
         write_bytes(&dir.join("robust_claims.json"), json::to_pretty(c)?.as_bytes())?;
         write_atomic(&dir.join("robust_claims.csv"), |w| csv::claims(w, c))?;
@@ -292,110 +277,6 @@ fn finish(study: &Study, results: &[UnitResult], out: &Path, quiet: bool) -> any
         println!("wrote {}", dir.display());
     }
     Ok(())
-}
-
-/// How often each claim holds over the samples, and the samples that agree with most.
-#[derive(Clone, Debug, Serialize)]
-pub struct ClaimsReport {
-    /// The claims file's description.
-    pub description: String,
-    /// Samples of the design.
-    pub samples: usize,
-    /// Per claim.
-    pub claims: Vec<ClaimResult>,
-    /// How many claims hold in the nominal scene.
-    pub nominal_agreement: usize,
-    /// `histogram[k]`: samples in which exactly k claims hold.
-    pub histogram: Vec<usize>,
-    /// The samples that agree with most claims (up to 10, most first, ties by sample index).
-    pub best_variants: Vec<VariantAgreement>,
-}
-
-/// One claim over the samples.
-#[derive(Clone, Debug, Serialize)]
-pub struct ClaimResult {
-    /// The claim.
-    #[serde(flatten)]
-    pub claim: Claim,
-    /// Whether it holds in the nominal scene.
-    pub nominal: bool,
-    /// The fraction of samples in which it holds (the claimed grasp is among the best).
-    pub holds: f64,
-}
-
-/// A sample and the claims it agrees with.
-#[derive(Clone, Debug, Serialize)]
-pub struct VariantAgreement {
-    /// Sample index in the design.
-    pub sample: usize,
-    /// Claims that hold.
-    pub agreement: usize,
-    /// Which (indices into the claims).
-    pub holding: Vec<usize>,
-    /// The variant, key by key.
-    pub variant: Vec<(String, String)>,
-}
-
-fn claim_holds(study: &Study, r: &UnitResult, c: &Claim) -> bool {
-    let Some(t) = study.inputs.tasks.iter().position(|x| x.name == c.task) else { return false };
-    let Some(g) = study.grasps.iter().position(|x| x.number == c.grasp) else { return false };
-    crate::pipeline::robust::best_of(&r.outcomes[t], c.objective).contains(&g)
-}
-
-fn claims_report(study: &Study, results: &[UnitResult], description: &str, claims: &[Claim]) -> ClaimsReport {
-    let samples: Vec<(usize, &UnitResult)> = study
-        .units
-        .iter()
-        .zip(results)
-        .filter_map(|(u, r)| match u {
-            Unit::Sample { index, .. } => Some((*index, r)),
-            _ => None,
-        })
-        .collect();
-    let holding: Vec<Vec<usize>> = samples
-        .iter()
-        .map(|(_, r)| (0..claims.len()).filter(|&c| claim_holds(study, r, &claims[c])).collect())
-        .collect();
-    let mut histogram = vec![0; claims.len() + 1];
-    for h in &holding {
-        histogram[h.len()] += 1;
-    }
-    let mut order: Vec<usize> = (0..samples.len()).collect();
-    order.sort_by(|&a, &b| holding[b].len().cmp(&holding[a].len()).then(a.cmp(&b)));
-    let best_variants = order
-        .iter()
-        .take(10)
-        .map(|&i| VariantAgreement {
-            sample: samples[i].0,
-            agreement: holding[i].len(),
-            holding: holding[i].clone(),
-            variant: study
-                .units
-                .iter()
-                .find_map(|u| match u {
-                    Unit::Sample { index, variant } if *index == samples[i].0 => Some(variant.describe()),
-                    _ => None,
-                })
-                .unwrap_or_default(),
-        })
-        .collect();
-    let n = samples.len().max(1) as f64;
-    ClaimsReport {
-        description: description.to_string(),
-        samples: samples.len(),
-        claims: claims
-            .iter()
-            .enumerate()
-            .map(|(c, claim)| ClaimResult {
-                claim: claim.clone(),
-                nominal: claim_holds(study, &results[0], claim),
-                holds: holding.iter().filter(|h| h.contains(&c)).count() as f64 / n,
-            })
-            .collect(),
-        nominal_agreement: claims.iter().filter(|c| claim_holds(study, &results[0], c)).count(),
-        histogram,
-        best_variants,
-    }
 }
 
 /// The reports of a finished study, for tests and the library.

@@ -5,7 +5,8 @@ use std::path::PathBuf;
 
 use crate::commands::sweep::{simulate_all, split, write_layout, SimOutputs};
 use crate::error::Interrupted;
-use crate::export::{markdown, prepare_out_dir};
+use crate::export::markdown;
+use crate::output::prepare_out_dir;
 use crate::pipeline::{evaluate_run, InputSpec, Inputs};
 use crate::planning::Limits;
 use crate::sim::SimOptions;

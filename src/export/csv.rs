@@ -311,7 +311,7 @@ pub fn robust(w: &mut dyn Write, r: &crate::pipeline::robust::RobustReport) -> s
 }
 
 /// `report/robust_claims.csv`: one row per claim.
-pub fn claims(w: &mut dyn Write, c: &crate::commands::robust::ClaimsReport) -> std::io::Result<()> {
+pub fn claims(w: &mut dyn Write, c: &crate::pipeline::claims::ClaimsReport) -> std::io::Result<()> {
     let mut wr = csv::Writer::from_writer(w);
     wr.write_record(["task", "objective", "grasp", "nominal", "holds"])?;
     for r in &c.claims {

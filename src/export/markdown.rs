@@ -293,7 +293,7 @@ pub fn pareto_text(s: &ParetoReport, task: &Task, json: &std::path::Path) -> Str
 #[must_use]
 pub fn robust_text(
     reports: &[crate::pipeline::robust::RobustReport],
-    claims: Option<&crate::commands::robust::ClaimsReport>,
+    claims: Option<&crate::pipeline::claims::ClaimsReport>,
 ) -> String {
     let mut s = String::new();
     for r in reports {

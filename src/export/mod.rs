@@ -1,14 +1,15 @@
-//! Everything postgrasp writes besides recordings: atomic files ([`atomic`]),
-//! one exporter per format ([`csv`], [`json`], [`markdown`]) and the figures
+//! Everything postgrasp writes besides recordings (the files themselves
+//! through [`crate::output`]): one exporter per format ([`csv`], [`json`], [`markdown`]) and the figures
 //! ([`plots`]). Exporters take results and write them; they compute nothing
 //! the pipeline has not.
 
-pub mod atomic;
 pub mod csv;
 pub mod json;
 pub mod markdown;
 pub mod plots;
 
-pub use atomic::{
-    check_output_path, fmt_f64, prepare_out_dir, tmp_path, write_atomic, write_bytes, OutDirLock, WriteError,
-};
+/// Format an f64 so that it reads back to the same value (shortest round-trip form).
+#[must_use]
+pub fn fmt_f64(x: f64) -> String {
+    format!("{x:e}")
+}

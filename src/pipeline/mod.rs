@@ -7,6 +7,7 @@
 //! interruption ([`interrupt`]).
 
 pub mod approach;
+pub mod claims;
 pub mod feasibility;
 pub mod interrupt;
 pub mod robust;

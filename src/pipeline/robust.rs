@@ -533,7 +533,7 @@ pub fn evaluate_units(
     let worlds: Vec<_> = selected
         .iter()
         .map(|&u| {
-            let (s, t) = units[u].variant().apply(base, tasks);
+            let (s, t) = base.varied(&units[u].variant(), tasks);
             let g = crate::pipeline::feasibility::Geometry::new(&s);
             (s, t, g)
         })

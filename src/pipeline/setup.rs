@@ -3,13 +3,14 @@
 
 use std::path::PathBuf;
 
-use nalgebra::Vector3;
+use nalgebra::{Rotation3, Vector3};
 
 use crate::error::{BadInput, Error};
 use crate::metrics::grip::corner_radius;
 use crate::metrics::{GripModel, PadContact};
 use crate::model::{Chain, ChainOptions, Payload, RobotTree, STANDARD_GRAVITY};
 use crate::planning::candidates::{load_candidate_file, pick};
+use crate::planning::variation::Variant;
 use crate::planning::{
     defaults, field_err, file_safe, Grasp, GraspModel, GraspSelection, GraspSource, Limits, Scene, Task,
 };
@@ -312,4 +313,53 @@ pub fn resolve_grasps(
         anyhow::bail!(BadInput("--grasps: the candidate set is empty (check [grasp_space] of the scene)".into()));
     }
     Ok((grasps, set))
+}
+
+impl Setup {
+    /// This setup and `tasks` changed by `variant` (clones). Start offsets are clamped into the joint limits.
+    #[must_use]
+    pub fn varied(&self, variant: &Variant, tasks: &[Task]) -> (Setup, Vec<Task>) {
+        let v = variant;
+        let mut s = self.clone();
+        let o = &mut s.scene.object;
+        if let Some([dx, dy]) = v.position {
+            o.base_from_object.translation.vector += Vector3::new(dx, dy, 0.0);
+        }
+        if let Some(deg) = v.yaw_deg {
+            let r = Rotation3::from_axis_angle(&Vector3::z_axis(), deg.to_radians());
+            o.base_from_object.rotation = r * o.base_from_object.rotation;
+        }
+        if let Some(k) = v.mass_factor {
+            o.mass *= k;
+            o.inertia_com *= k;
+        }
+        if let Some(offsets) = &v.start {
+            for ((q, d), b) in s.q_start.iter_mut().zip(offsets).zip(&s.chain.bodies) {
+                *q = (*q + d).clamp(b.limit.lower, b.limit.upper);
+            }
+        }
+        if let Some(on) = v.gravity {
+            s.gravity = on;
+            s.chain = s.chain.clone().with_gravity(if on { crate::model::STANDARD_GRAVITY } else { Vector3::zeros() });
+        }
+        if let Some(k) = v.null_space_gain_factor {
+            s.scene.ik.null_space_gain *= k;
+        }
+        let tasks = tasks
+            .iter()
+            .map(|t| {
+                let mut t = t.clone();
+                for seg in &mut t.segments {
+                    if let Some(k) = v.duration_factor {
+                        seg.duration *= k;
+                    }
+                    if let Some(l) = v.time_law {
+                        seg.time_law = l;
+                    }
+                }
+                t
+            })
+            .collect();
+        (s, tasks)
+    }
 }

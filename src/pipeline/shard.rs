@@ -147,7 +147,7 @@ pub fn write_shard<R: Serialize>(out: &Path, file: &ShardFile<R>) -> anyhow::Res
     };
     bytes.extend_from_slice(TRAILER);
     bytes.extend_from_slice(&digest);
-    crate::export::write_bytes(&path, &bytes)?;
+    crate::output::write_bytes(&path, &bytes)?;
     Ok(path)
 }
 

@@ -19,10 +19,9 @@
 //! 2020, the `sobol_burley` crate): deterministic for a seed, each dimension
 //! stratified, at most 2¹⁶ samples and 256 dimensions.
 
-use nalgebra::{Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::planning::{Task, TimeLaw};
+use crate::planning::TimeLaw;
 
 /// What a `--vary` entry changes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
@@ -245,52 +244,6 @@ impl Variant {
             out.push(("ik.null_space_gain".into(), format!("x{}", f(x))));
         }
         out
-    }
-
-    /// Apply to a setup and its tasks (clones). Start offsets are clamped into the joint limits.
-    #[must_use]
-    pub fn apply(&self, setup: &crate::pipeline::Setup, tasks: &[Task]) -> (crate::pipeline::Setup, Vec<Task>) {
-        let mut s = setup.clone();
-        let o = &mut s.scene.object;
-        if let Some([dx, dy]) = self.position {
-            o.base_from_object.translation.vector += Vector3::new(dx, dy, 0.0);
-        }
-        if let Some(deg) = self.yaw_deg {
-            let r = Rotation3::from_axis_angle(&Vector3::z_axis(), deg.to_radians());
-            o.base_from_object.rotation = r * o.base_from_object.rotation;
-        }
-        if let Some(k) = self.mass_factor {
-            o.mass *= k;
-            o.inertia_com *= k;
-        }
-        if let Some(offsets) = &self.start {
-            for ((q, d), b) in s.q_start.iter_mut().zip(offsets).zip(&s.chain.bodies) {
-                *q = (*q + d).clamp(b.limit.lower, b.limit.upper);
-            }
-        }
-        if let Some(on) = self.gravity {
-            s.gravity = on;
-            s.chain = s.chain.clone().with_gravity(if on { crate::model::STANDARD_GRAVITY } else { Vector3::zeros() });
-        }
-        if let Some(k) = self.null_space_gain_factor {
-            s.scene.ik.null_space_gain *= k;
-        }
-        let tasks = tasks
-            .iter()
-            .map(|t| {
-                let mut t = t.clone();
-                for seg in &mut t.segments {
-                    if let Some(k) = self.duration_factor {
-                        seg.duration *= k;
-                    }
-                    if let Some(l) = self.time_law {
-                        seg.time_law = l;
-                    }
-                }
-                t
-            })
-            .collect();
-        (s, tasks)
     }
 }
 

@@ -259,11 +259,11 @@ pub fn layout_json(tree: &RobotTree, chain: &Chain, table_top: f64, target: [f64
     serde_json::to_string_pretty(&value).unwrap_or_default() + "\n"
 }
 
-/// Write `run` as an MCAP file at `path` (via [`crate::export::tmp_path`], renamed when complete).
+/// Write `run` as an MCAP file at `path` (via [`crate::output::tmp_path`], renamed when complete).
 pub fn write_recording(path: &Path, inputs: &RecordingInputs, run: &SimResult) -> Result<(), RecordError> {
-    let tmp = crate::export::tmp_path(path);
+    let tmp = crate::output::tmp_path(path);
     let err = |m: String| RecordError { path: path.display().to_string(), message: m };
-    crate::export::check_output_path(path).map_err(|e| err(e.0))?;
+    crate::output::check_output_path(path).map_err(|e| err(e.0))?;
     let result = write_to(&tmp, inputs, run)
         .map_err(|e| err(e.to_string()))
         .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| err(e.to_string())));

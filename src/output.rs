@@ -1,4 +1,5 @@
-//! Output files. Every file is written to `<name>.<pid>.tmp` beside its final
+//! Output files (beside [`crate::input`], below every module that writes).
+//! Every file is written to `<name>.<pid>.tmp` beside its final
 //! path (a name no other process uses) and renamed into place only when
 //! complete, so a failed or interrupted run never leaves a half-written file
 //! under the final name, and a finished file is always one run's. An output
@@ -84,12 +85,6 @@ pub fn write_atomic(path: &Path, fill: impl FnOnce(&mut dyn Write) -> std::io::R
 /// [`write_atomic`] of a byte string.
 pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     write_atomic(path, |w| w.write_all(bytes))
-}
-
-/// Format an f64 so that it reads back to the same value (shortest round-trip form).
-#[must_use]
-pub fn fmt_f64(x: f64) -> String {
-    format!("{x:e}")
 }
 
 /// An output folder held by this run: an exclusive OS lock (flock) on

@@ -1,0 +1,170 @@
+//! The layering ARCHITECTURE.md draws is the code's: the imports among the
+//! top-level modules of `src/` (read from every `crate::` path) are exactly the
+//! graph written there, planning imports nothing from pipeline, export nothing
+//! from commands, and no modules import each other in a circle.
+
+mod common;
+
+use std::collections::{BTreeMap, BTreeSet};
+
+type Graph = BTreeMap<String, BTreeSet<String>>;
+
+/// The module of `src/<rel>`: its first path component without `.rs`.
+fn module_of(rel: &std::path::Path) -> String {
+    let first = rel.components().next().unwrap().as_os_str().to_string_lossy().to_string();
+    first.trim_end_matches(".rs").to_string()
+}
+
+fn rust_files(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            rust_files(&p, out);
+        } else if p.extension().is_some_and(|e| e == "rs") {
+            out.push(p);
+        }
+    }
+}
+
+/// Identifiers that follow `crate::` (also inside `use crate::{a, b::c}` groups).
+fn imported(text: &str) -> BTreeSet<String> {
+    let code: String = text.lines().map(|l| l.split("//").next().unwrap_or("")).collect::<Vec<_>>().join("\n");
+    let ident = |s: &str| -> String { s.chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect() };
+    let mut out = BTreeSet::new();
+    for (i, _) in code.match_indices("crate::") {
+        let rest = &code[i + "crate::".len()..];
+        if let Some(group) = rest.strip_prefix('{') {
+            // The group up to its matching brace.
+            let mut level = 1;
+            let end = group
+                .char_indices()
+                .find(|&(_, c)| {
+                    level += i32::from(c == '{') - i32::from(c == '}');
+                    level == 0
+                })
+                .map_or(group.len(), |(k, _)| k);
+            let body = &group[..end];
+            // Top-level items of the group: the first identifier of each comma-separated entry at depth 0.
+            let mut depth = 0;
+            let mut start = true;
+            for (k, c) in body.char_indices() {
+                match c {
+                    '{' => depth += 1,
+                    '}' => depth -= 1,
+                    ',' if depth == 0 => start = true,
+                    c if start && (c.is_ascii_alphabetic() || c == '_') => {
+                        out.insert(ident(&body[k..]));
+                        start = false;
+                    }
+                    _ => {}
+                }
+            }
+        } else {
+            out.insert(ident(rest));
+        }
+    }
+    out
+}
+
+fn code_graph() -> Graph {
+    let src = common::repo("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    let mut g = Graph::new();
+    for f in files {
+        let m = module_of(f.strip_prefix(&src).unwrap());
+        if m == "main" || m == "lib" {
+            continue;
+        }
+        let uses = imported(&std::fs::read_to_string(&f).unwrap());
+        let entry = g.entry(m.clone()).or_default();
+        entry.extend(uses.into_iter().filter(|u| *u != m && !u.is_empty()));
+    }
+    g
+}
+
+/// The graph in ARCHITECTURE.md: lines `module -> a, b, c` in the block after "Imports".
+fn documented_graph() -> Graph {
+    let text = std::fs::read_to_string(common::repo("ARCHITECTURE.md")).unwrap();
+    let block = text.split("module -> what it imports").nth(1).expect("the imports block of ARCHITECTURE.md");
+    let block = block.split("```").nth(1).unwrap();
+    let mut g = Graph::new();
+    for line in block.lines().filter(|l| l.contains("->")) {
+        let (m, deps) = line.split_once("->").unwrap();
+        let deps = deps.split(',').map(|d| d.trim().to_string()).filter(|d| !d.is_empty() && d != "(nothing)");
+        g.insert(m.trim().to_string(), deps.collect());
+    }
+    g
+}
+
+/// Modules on a circle of imports (Tarjan's strongly connected components of size > 1).
+fn circles(g: &Graph) -> Vec<Vec<String>> {
+    struct T<'a> {
+        g: &'a Graph,
+        index: BTreeMap<&'a str, usize>,
+        low: BTreeMap<&'a str, usize>,
+        stack: Vec<&'a str>,
+        out: Vec<Vec<String>>,
+    }
+    fn visit<'a>(t: &mut T<'a>, v: &'a str) {
+        let n = t.index.len();
+        t.index.insert(v, n);
+        t.low.insert(v, n);
+        t.stack.push(v);
+        for w in t.g.get(v).into_iter().flatten() {
+            let w = w.as_str();
+            if !t.index.contains_key(w) {
+                visit(t, w);
+                let lw = t.low[w];
+                t.low.insert(v, t.low[v].min(lw));
+            } else if t.stack.contains(&w) {
+                let iw = t.index[w];
+                t.low.insert(v, t.low[v].min(iw));
+            }
+        }
+        if t.low[v] == t.index[v] {
+            let mut comp = Vec::new();
+            while let Some(w) = t.stack.pop() {
+                comp.push(w.to_string());
+                if w == v {
+                    break;
+                }
+            }
+            if comp.len() > 1 {
+                t.out.push(comp);
+            }
+        }
+    }
+    let mut t = T { g, index: BTreeMap::new(), low: BTreeMap::new(), stack: Vec::new(), out: Vec::new() };
+    for v in g.keys() {
+        if !t.index.contains_key(v.as_str()) {
+            visit(&mut t, v);
+        }
+    }
+    t.out
+}
+
+#[test]
+fn the_documented_layering_is_the_code_s() {
+    let code = code_graph();
+    assert!(code.len() > 10, "{} modules read", code.len());
+    assert!(code["commands"].contains("pipeline"), "the reader misses plain `use crate::` lines");
+    assert_eq!(documented_graph(), code, "ARCHITECTURE.md's imports block differs from the code's imports");
+    assert!(!code["planning"].contains("pipeline"), "planning imports pipeline");
+    assert!(!code["export"].contains("commands"), "export imports commands");
+    assert_eq!(circles(&code), Vec::<Vec<String>>::new(), "modules that import each other in a circle");
+}
+
+/// The circle finder and the `use` reader on cases with known answers.
+#[test]
+fn the_checks_themselves_work() {
+    let g: Graph = [("a", &["b"][..]), ("b", &["c"][..]), ("c", &["a"][..]), ("d", &["a"][..])]
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.iter().map(|s| s.to_string()).collect()))
+        .collect();
+    let mut c = circles(&g);
+    c[0].sort();
+    assert_eq!(c, vec![vec!["a".to_string(), "b".into(), "c".into()]]);
+    let uses = imported("use crate::{a::x, b::{c, d}, e};\nlet y = crate::f::g(); // crate::h\n");
+    assert_eq!(uses, ["a", "b", "e", "f"].iter().map(|s| s.to_string()).collect());
+}
