@@ -162,4 +162,8 @@ fn pareto_chosen_grasps_read_back() {
             "{s} in {files:?}"
         );
     }
+    let sim: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("report/sim_summary.json")).unwrap()).unwrap();
+    let labels: Vec<&serde_json::Value> = sim.as_array().unwrap().iter().map(|r| &r["label"]).collect();
+    assert_eq!(labels, front_a.iter().take(2).collect::<Vec<_>>(), "sim_summary.json names the grasps by label");
 }

@@ -18,12 +18,14 @@
 # Renames: a file NAME of the old output that the new binary writes as NEW is
 # compared with it when RENAMES names a file of lines `OLD_PATH NEW_PATH`
 # (paths relative to the output folder): RENAMES=file tools/compare_outputs.sh A B
+# ADDED_FIELDS=label: JSON keys or CSV columns the new binary adds (and only
+# those) are a stated difference, not a failure. KEEP=1 keeps the outputs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 old=$1
 new=$2
 work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+trap '[ -n "${KEEP:-}" ] || rm -rf "$work"' EXIT
 run() {
   local bin=$1 out=$2
   "$bin" evaluate --quiet --out "$out/evaluate"
@@ -81,14 +83,49 @@ if [ -n "${RENAMES:-}" ]; then
   done < "$RENAMES"
   (cd "$work/new" && find . -type f | sort) > "$work/new.list"
 fi
+# ADDED_FIELDS=a,b: a JSON or CSV file that differs only by these keys or
+# columns, which the old file lacks, counts as the same (a stated addition).
+same_but_added() {
+  [ -n "${ADDED_FIELDS:-}" ] || return 1
+  python3 - "$1" "$2" "$ADDED_FIELDS" <<'PY'
+import csv, json, sys
+old, new, added = sys.argv[1], sys.argv[2], set(sys.argv[3].split(","))
+def strip(o, n):
+    if isinstance(n, dict):
+        keep = {k: v for k, v in n.items() if not (k in added and not (isinstance(o, dict) and k in o))}
+        return {k: strip(o.get(k) if isinstance(o, dict) else None, v) for k, v in keep.items()}
+    if isinstance(n, list):
+        return [strip(o[i] if isinstance(o, list) and i < len(o) else None, v) for i, v in enumerate(n)]
+    return n
+if old.endswith(".json"):
+    a, b = json.load(open(old)), json.load(open(new))
+    sys.exit(0 if strip(a, b) == a else 1)
+if old.endswith(".csv"):
+    a, b = list(csv.reader(open(old))), list(csv.reader(open(new)))
+    drop = [i for i, h in enumerate(b[0]) if h in added and h not in a[0]] if b else []
+    b = [[c for i, c in enumerate(r) if i not in drop] for r in b]
+    sys.exit(0 if a == b else 1)
+sys.exit(1)
+PY
+}
+added=0
 while read -r f; do
   if ! cmp -s "$work/old/$f" "$work/new/$f"; then
-    echo "differs: $f"
-    differ=1
+    if same_but_added "$work/old/$f" "$work/new/$f"; then
+      echo "same but for the added $ADDED_FIELDS: $f"
+      added=$((added + 1))
+    else
+      echo "differs: $f"
+      differ=1
+    fi
   fi
 done < "$work/old.list"
 n=$(wc -l < "$work/old.list")
 if [ "$differ" -eq 0 ]; then
-  echo "all $n files byte-identical"
+  if [ "$added" -eq 0 ]; then
+    echo "all $n files byte-identical"
+  else
+    echo "$((n - added)) of $n files byte-identical, $added differ only by the added fields ${ADDED_FIELDS}"
+  fi
 fi
 exit "$differ"

@@ -78,6 +78,7 @@ pub fn run_summary(w: &mut dyn Write, outcomes: &[TaskOutcome], joints: &[&str])
     let mut head: Vec<String> = [
         "task",
         "grasp",
+        "label",
         "status",
         "detail",
         "h_tov",
@@ -102,8 +103,13 @@ pub fn run_summary(w: &mut dyn Write, outcomes: &[TaskOutcome], joints: &[&str])
     wr.write_record(&head)?;
     for o in outcomes {
         for (r, n) in o.runs.iter().zip(&o.selection.normalised) {
-            let mut row =
-                vec![o.task.name.clone(), r.grasp.to_string(), r.status.label().to_string(), r.status.describe()];
+            let mut row = vec![
+                o.task.name.clone(),
+                r.grasp.to_string(),
+                r.label.clone(),
+                r.status.label().to_string(),
+                r.status.describe(),
+            ];
             match &r.metrics {
                 Some(m) => {
                     row.extend([m.h_tov, m.h_tme, m.h_tem, m.l2_tov, m.l2_tme, m.l2_tem].map(fmt_f64));
@@ -180,6 +186,7 @@ pub fn sim_summary(w: &mut dyn Write, summaries: &[SimSummary], joints: &[&str])
     let mut head: Vec<String> = [
         "task",
         "grasp",
+        "label",
         "status",
         "detail",
         "steps",
@@ -201,6 +208,7 @@ pub fn sim_summary(w: &mut dyn Write, summaries: &[SimSummary], joints: &[&str])
         let mut row = vec![
             r.task.clone(),
             r.grasp.to_string(),
+            r.label.clone(),
             r.status.label().to_string(),
             crate::export::markdown::sim_status_line(r),
             r.steps.to_string(),

@@ -17,6 +17,7 @@ pub fn to_pretty<T: Serialize + ?Sized>(value: &T) -> serde_json::Result<String>
 struct RunSummary<'a> {
     task: &'a str,
     grasp: usize,
+    label: &'a str,
     #[serde(flatten)]
     status: &'a RunStatus,
     metrics: Option<&'a RunMetrics>,
@@ -58,6 +59,7 @@ struct SegmentSummary<'a> {
 #[derive(Serialize)]
 struct GraspSummary {
     number: usize,
+    label: String,
     position_in_object: [f64; 3],
     quaternion_in_object: [f64; 4],
 }
@@ -102,6 +104,7 @@ pub fn run_summary<'a>(
             runs.push(RunSummary {
                 task: &o.task.name,
                 grasp: r.grasp,
+                label: &r.label,
                 status: &r.status,
                 metrics: r.metrics.as_ref(),
                 normalised: n.map(|n| NormalisedSummary { tov: n[0], tme: n[1], tem: n[2] }),
@@ -138,6 +141,7 @@ pub fn run_summary<'a>(
                 let q = quaternion_w_positive(&g.object_from_grasp);
                 GraspSummary {
                     number: g.number,
+                    label: g.label.clone(),
                     position_in_object: g.object_from_grasp.translation.vector.into(),
                     quaternion_in_object: [q.i, q.j, q.k, q.w],
                 }

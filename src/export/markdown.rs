@@ -41,6 +41,16 @@ pub fn best_grip(o: &TaskOutcome) -> Option<(usize, f64)> {
         })
 }
 
+/// `  <label>` after a row's status for a grasp of a set other than the
+/// scene's (whose grasps are labelled `paper N`, their number says it all).
+fn label_suffix(grasp: usize, label: &str) -> String {
+    if label == format!("paper {grasp}") {
+        String::new()
+    } else {
+        format!("  {label}")
+    }
+}
+
 /// The per-task tables printed to the terminal (and embedded in report.md).
 #[must_use]
 pub fn tables(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm) -> String {
@@ -62,7 +72,7 @@ pub fn tables(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm) -> String {
                     let peak = m.peak_torque_fraction.iter().copied().fold(0.0, f64::max);
                     let _ = writeln!(
                         s,
-                        "{:>5} {:>11.6} {:>12.4} {:>10.5} {:>8.4} {:>8.4} {:>8.4} {:>8.3} {:>8.3} {:>6}  {}",
+                        "{:>5} {:>11.6} {:>12.4} {:>10.5} {:>8.4} {:>8.4} {:>8.4} {:>8.3} {:>8.3} {:>6}  {}{}",
                         r.grasp,
                         v[0],
                         v[1],
@@ -73,13 +83,14 @@ pub fn tables(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm) -> String {
                         m.min_limit_margin,
                         peak,
                         m.grip_margin.map_or("-".to_string(), |g| format!("{g:.2}")),
-                        r.status.label()
+                        r.status.label(),
+                        label_suffix(r.grasp, &r.label)
                     );
                 }
                 _ => {
                     let _ = writeln!(
                         s,
-                        "{:>5} {:>11} {:>12} {:>10} {:>8} {:>8} {:>8} {:>8} {:>8} {:>6}  {}",
+                        "{:>5} {:>11} {:>12} {:>10} {:>8} {:>8} {:>8} {:>8} {:>8} {:>6}  {}{}",
                         r.grasp,
                         "-",
                         "-",
@@ -90,7 +101,8 @@ pub fn tables(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm) -> String {
                         "-",
                         "-",
                         "-",
-                        r.status.describe()
+                        r.status.describe(),
+                        label_suffix(r.grasp, &r.label)
                     );
                 }
             }
@@ -168,7 +180,7 @@ pub fn sim_comparison_table(summaries: &[SimSummary]) -> String {
         let rel = r.rel_rms_tau_diff.iter().copied().fold(0.0, f64::max);
         let _ = writeln!(
             s,
-            "{:>6} {:>5} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} {:>11.2e} {:>6} {:>10.2e}  {}",
+            "{:>6} {:>5} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} {:>11.2e} {:>6} {:>10.2e}  {}{}",
             r.task,
             r.grasp,
             r.max_tracking_error,
@@ -178,7 +190,8 @@ pub fn sim_comparison_table(summaries: &[SimSummary]) -> String {
             rel,
             r.saturation_steps,
             r.replay_max,
-            sim_status_line(r)
+            sim_status_line(r),
+            label_suffix(r.grasp, &r.label)
         );
     }
     s

@@ -95,6 +95,8 @@ pub struct RunResult {
     pub task: String,
     /// Grasp number.
     pub grasp: usize,
+    /// The grasp's label (`paper 3`, a dense label, a candidate file's id).
+    pub label: String,
     /// How it ended.
     pub status: RunStatus,
     /// Posture at the pre-grasp.
@@ -159,6 +161,7 @@ pub fn evaluate_run_with(setup: &Setup, task: &Task, grasp: &Grasp, detail: Deta
     let mut result = RunResult {
         task: task.name.clone(),
         grasp: grasp.number,
+        label: grasp.label.clone(),
         status: RunStatus::Ok,
         q_pregrasp: None,
         q_grasp: None,

@@ -160,6 +160,8 @@ pub struct SimSummary {
     pub task: String,
     /// Grasp number.
     pub grasp: usize,
+    /// The grasp's label (`paper 3`, a dense label, a candidate file's id).
+    pub label: String,
     /// How the run ended.
     #[serde(flatten)]
     pub status: SimStatus,
@@ -239,6 +241,7 @@ pub fn simulate_run(setup: &Setup, task: &Task, grasp: &Grasp, opts: &SimOptions
     let mut summary = SimSummary {
         task: task.name.clone(),
         grasp: grasp.number,
+        label: grasp.label.clone(),
         status: SimStatus::Ok,
         steps: 0,
         dt,
