@@ -311,6 +311,31 @@ fn merge_refuses_shards_run_on_another_urdf() {
     assert!(err.contains("baxter.urdf"), "{err}");
 }
 
+/// A candidate file edited between the shards of a split (`sweep --grasps
+/// FILE:IDS`, `pareto --grasps FILE`): merge refuses, naming the file. Before
+/// the sweep's digests took the candidate file, this merged with exit 0.
+#[test]
+fn merge_refuses_shards_run_on_another_candidate_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let file = d.join("planner.csv");
+    std::fs::copy(repo("scenes/example_candidates.csv"), &file).unwrap();
+    let sel = format!("{}:1,2", file.display());
+    for (command, extra) in [("sweep", &["--no-record"][..]), ("pareto", &[][..])] {
+        std::fs::copy(repo("scenes/example_candidates.csv"), &file).unwrap();
+        let base = [command, "--task", "tasks/task2.toml", "--grasps", &sel];
+        let s1 = d.join(format!("{command}1"));
+        let s2 = d.join(format!("{command}2"));
+        run_ok(&[&base[..], extra, &["--shard", "1/2"]].concat(), &s1);
+        let text = std::fs::read_to_string(&file).unwrap().replace("top_end,0,0.2,", "top_end,0,0.19,");
+        std::fs::write(&file, text).unwrap();
+        run_ok(&[&base[..], extra, &["--shard", "2/2"]].concat(), &s2);
+        let (code, err) = merge(&[&s1, &s2], &d.join(format!("{command}_merged")));
+        assert_eq!(code, Some(2), "{command}: {err}");
+        assert!(err.contains("planner.csv"), "{command}: {err}");
+    }
+}
+
 /// A sweep shard lists its per-run files with sizes and SHA-256: a truncated
 /// recording, a deleted waypoint file or an edited CSV is refused by merge,
 /// and nothing is written.

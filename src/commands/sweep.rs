@@ -212,12 +212,10 @@ fn listed_files(
 }
 
 fn load(request: &SweepRequest) -> anyhow::Result<(Inputs, Vec<(String, u64)>)> {
-    let inputs = Inputs::load(&request.spec()?)?;
+    let spec = request.spec()?;
+    let inputs = Inputs::load(&spec)?;
     inputs.check_simulation(SimOptions::default().world.dt)?;
-    let mut texts = vec![(inputs.setup.scene.source.clone(), inputs.setup.scene.source_text.clone())];
-    texts.extend(inputs.tasks.iter().map(|t| (t.source.clone(), t.source_text.clone())));
-    let mut digests = shard::input_digests(&texts.iter().map(|(n, t)| (n.clone(), t.as_str())).collect::<Vec<_>>());
-    digests.push(inputs.setup.urdf_digest.clone());
+    let digests = super::input_digests(&inputs, &spec.grasps, Vec::new())?;
     Ok((inputs, digests))
 }
 
