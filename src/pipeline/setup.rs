@@ -27,6 +27,8 @@ pub struct Setup {
     pub chain: Chain,
     /// Index of the tool (grasp) frame in `chain`.
     pub frame: usize,
+    /// The moving body that carries the tool frame (the tool frame is never fixed to the base).
+    pub tool_body: usize,
     /// The start posture, one angle per coordinate of `chain`.
     pub q_start: Vec<f64>,
     /// Whether gravity is on (the scene's setting or its override).
@@ -58,8 +60,16 @@ impl Setup {
             Vector3::zeros()
         });
         let frame = chain.frame_id(&scene.tool_frame)?;
+        let Some(tool_body) = chain.frames[frame].body else {
+            return Err(field_err(
+                &scene.source,
+                "robot.tool_frame",
+                format!("'{}' is fixed to the base: no joint of the arm moves it", scene.tool_frame),
+            )
+            .into());
+        };
         let q_start = start_posture(&scene, &chain)?;
-        Ok(Setup { scene, tree, chain, frame, q_start, gravity, urdf_digest })
+        Ok(Setup { scene, tree, chain, frame, tool_body, q_start, gravity, urdf_digest })
     }
 
     /// The object as a payload of the tool frame, its CoM at `tool_from_object`.

@@ -134,7 +134,7 @@ impl FrictionGrip {
         let g = &setup.scene.gripper;
         let chain = &setup.chain;
         let frame = &chain.frames[setup.frame];
-        let body = frame.body.unwrap_or(chain.nv() - 1);
+        let body = setup.tool_body;
         let tool_rot = frame.body_from_frame.rotation;
         let (arm, mass, inertia_com) = match &g.finger_links {
             Some(links) => {

@@ -401,7 +401,7 @@ impl<'a> Runner<'a> {
             return Ok(());
         }
         let chain = &self.setup.chain;
-        let wrist = chain.frames[self.setup.frame].body.unwrap_or(chain.nv() - 1);
+        let wrist = self.setup.tool_body;
         if let Some(wrist_from_object) = self.sim.attach_object(wrist) {
             let body_from_frame = chain.frames[self.setup.frame].body_from_frame;
             let tool_from_object = body_from_frame.inverse() * wrist_from_object;
@@ -512,7 +512,7 @@ impl<'a> Runner<'a> {
 /// The tool frame in the simulated world.
 fn tool_pose(setup: &Setup, sim: &SimWorld) -> Option<Pose> {
     let f = &setup.chain.frames[setup.frame];
-    let body = f.body.unwrap_or(setup.chain.nv() - 1);
+    let body = setup.tool_body;
     Some(sim.body_pose(body)? * f.body_from_frame)
 }
 
