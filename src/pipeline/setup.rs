@@ -65,8 +65,7 @@ impl Setup {
                 &scene.source,
                 "robot.tool_frame",
                 format!("'{}' is fixed to the base: no joint of the arm moves it", scene.tool_frame),
-            )
-            .into());
+            ));
         };
         let q_start = start_posture(&scene, &chain)?;
         Ok(Setup { scene, tree, chain, frame, tool_body, q_start, gravity, urdf_digest })
