@@ -385,7 +385,7 @@ fn merge_refuses_an_inconsistent_split() {
 fn the_paper_matched_scene_agrees_with_seven_claims() {
     let scene = postgrasp::planning::Scene::from_file(&repo("scenes/paper_matched.toml")).unwrap();
     let setup = postgrasp::pipeline::Setup::new(scene, None).unwrap();
-    assert!(!setup.gravity);
+    assert!(!setup.gravity());
     let tasks: Vec<_> = (1..=3)
         .map(|i| postgrasp::planning::Task::from_file(&repo(&format!("tasks/paper_matched/task{i}.toml"))).unwrap())
         .collect();

@@ -121,7 +121,7 @@ pub fn run_summary<'a>(
         interrupted,
         scene: &s.source,
         scene_description: &s.description,
-        gravity: inputs.setup.gravity,
+        gravity: inputs.setup.gravity(),
         comparison: norm,
         object_mass: s.object.mass,
         object_size: s.object.size.into(),

@@ -13,7 +13,7 @@ use crate::sim::{SimStatus, SimSummary};
 fn setting(inputs: &Inputs, norm: Norm) -> String {
     format!(
         "gravity {}, {} of each metric",
-        if inputs.setup.gravity { "on" } else { "off" },
+        if inputs.setup.gravity() { "on" } else { "off" },
         match norm {
             Norm::Integral => "integral",
             Norm::L2 => "L2 norm",

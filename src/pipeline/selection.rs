@@ -220,7 +220,7 @@ pub fn pareto_report(
         task: task.name.clone(),
         grasp_set: context.grasp_set,
         integrator: setup.scene.ik.integrator,
-        gravity: setup.gravity,
+        gravity: setup.gravity(),
         objectives: context.objectives,
         weights: context.weights,
         candidate_count: grasps.len(),

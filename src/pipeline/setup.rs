@@ -31,8 +31,6 @@ pub struct Setup {
     pub tool_body: usize,
     /// The start posture, one angle per coordinate of `chain`.
     pub q_start: Vec<f64>,
-    /// Whether gravity is on (the scene's setting or its override).
-    pub gravity: bool,
     /// The URDF as named and the digest of its text (a shard's input digests include it).
     pub urdf_digest: (String, u64),
 }
@@ -68,7 +66,14 @@ impl Setup {
             ));
         };
         let q_start = start_posture(&scene, &chain)?;
-        Ok(Setup { scene, tree, chain, frame, tool_body, q_start, gravity, urdf_digest })
+        Ok(Setup { scene, tree, chain, frame, tool_body, q_start, urdf_digest })
+    }
+
+    /// Whether gravity is on (the scene's setting or its override): read from
+    /// the chain, the one place it is kept.
+    #[must_use]
+    pub fn gravity(&self) -> bool {
+        self.chain.gravity != Vector3::zeros()
     }
 
     /// The object as a payload of the tool frame, its CoM at `tool_from_object`.
@@ -348,7 +353,6 @@ impl Setup {
             }
         }
         if let Some(on) = v.gravity {
-            s.gravity = on;
             s.chain = s.chain.clone().with_gravity(if on { crate::model::STANDARD_GRAVITY } else { Vector3::zeros() });
         }
         if let Some(k) = v.null_space_gain_factor {
