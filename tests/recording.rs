@@ -100,24 +100,6 @@ fn friction_recording_has_grip_topics_and_contact_arrows() {
     assert!(grips.iter().any(|(_, g)| g.normal.iter().all(|n| (n - 20.0).abs() < 0.5) && g.points == [4, 4]));
 }
 
-/// The recording's inputs for a run of `task` in `setup`'s scene.
-fn recording_inputs<'a>(setup: &'a Setup, task: &'a Task, analytic: &'a RunResult) -> RecordingInputs<'a> {
-    let t = &setup.scene.timing;
-    RecordingInputs {
-        tree: &setup.tree,
-        chain: &setup.chain,
-        task,
-        scene_text: &setup.scene.source_text,
-        scene_source: &setup.scene.source,
-        table_size: setup.scene.table.size,
-        table_position: setup.scene.table.position,
-        object_size: setup.scene.object.size,
-        analytic: Some(analytic),
-        task_start: t.approach + t.descend + t.hold,
-        pads: postgrasp::record::PadGeometry::of(&setup.scene.gripper),
-    }
-}
-
 fn record(dir: &std::path::Path, name: &str) -> (Setup, Task, SimResult, RunResult, std::path::PathBuf) {
     record_at(dir, name, 1e-3, "scenes/paper.toml")
 }
@@ -136,7 +118,7 @@ fn record_at(
     let run = simulate_run(&setup, &task, g, &opts).unwrap();
     let analytic = evaluate_run(&setup, &task, g).unwrap();
     let path = dir.join(name);
-    let inputs = recording_inputs(&setup, &task, &analytic);
+    let inputs = RecordingInputs::of(&setup, &task, Some(&analytic));
     write_recording(&path, &inputs, &run).unwrap();
     (setup, task, run, analytic, path)
 }
@@ -470,7 +452,7 @@ fn a_full_disk_is_reported_as_such() {
     let dir = tempfile::tempdir().unwrap();
     let (setup, task, run, analytic, path) = record(dir.path(), "whole.mcap");
     let whole = std::fs::metadata(&path).unwrap().len();
-    let inputs = recording_inputs(&setup, &task, &analytic);
+    let inputs = RecordingInputs::of(&setup, &task, Some(&analytic));
     for room in [0, 1000, whole / 2, whole - 1] {
         let sink = FullDisk { data: std::io::Cursor::new(Vec::new()), room };
         let err = postgrasp::record::write_recording_to(sink, &inputs, &run).err().expect("a full disk").to_string();

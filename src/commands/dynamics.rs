@@ -8,7 +8,7 @@ use nalgebra::{Translation3, Vector3};
 
 use crate::error::{BadInput, Interrupted};
 use crate::export::fmt_f64;
-use crate::model::{Chain, ChainOptions, Payload, RobotTree, STANDARD_GRAVITY};
+use crate::model::{gravity_if, Chain, ChainOptions, Payload, RobotTree};
 use crate::output::{check_output_path, write_atomic};
 use crate::pipeline::interrupt;
 use crate::pipeline::states::{count_rows, dynamics_column_count, dynamics_columns, dynamics_table, StateReader};
@@ -92,7 +92,7 @@ pub fn run(opts: &DynamicsOptions) -> anyhow::Result<usize> {
     };
     let frame_name = opts.frame.clone().unwrap_or_else(|| tip.clone());
     let mut chain = Chain::new(&tree, &base, &tip, &ChainOptions::default())?
-        .with_gravity(if opts.gravity { STANDARD_GRAVITY } else { Vector3::zeros() })
+        .with_gravity(gravity_if(opts.gravity))
         .with_joint_damping(opts.damping);
     chain.frame_id(&frame_name)?;
     if let Some(p) = &opts.payload {

@@ -57,8 +57,6 @@ pub struct ParetoOptions {
 /// A comparison ready to run.
 struct Prepared {
     inputs: Inputs,
-    grasps: Vec<Grasp>,
-    grasp_set: String,
     objectives: Vec<Objective>,
     weights: Vec<f64>,
     digests: Vec<(String, u64)>,
@@ -81,9 +79,8 @@ fn prepare(r: &ParetoRequest) -> anyhow::Result<Prepared> {
         inputs.setup.scene.ik.integrator = i;
     }
     super::check_grip_objective(&r.objectives, &inputs)?;
-    let (grasps, grasp_set) = (std::mem::take(&mut inputs.grasps), inputs.grasp_set.clone());
     let digests = super::input_digests(&inputs, &selection, Vec::new())?;
-    Ok(Prepared { inputs, grasps, grasp_set, objectives: r.objectives.clone(), weights, digests })
+    Ok(Prepared { inputs, objectives: r.objectives.clone(), weights, digests })
 }
 
 /// What an interrupted `pareto` says.
@@ -93,13 +90,17 @@ const STOPPED: &str = "interrupted: no Pareto report written";
 pub fn run(opts: &ParetoOptions) -> anyhow::Result<()> {
     let p = prepare(&opts.request)?;
     let _lock = prepare_out_dir(&opts.out, &[if opts.shard.is_some() { "shards" } else { "report" }])?;
-    let selected: Vec<usize> = opts.shard.map_or_else(|| (0..p.grasps.len()).collect(), |s| s.select(p.grasps.len()));
+    let selected: Vec<usize> =
+        opts.shard.map_or_else(|| (0..p.inputs.grasps.len()).collect(), |s| s.select(p.inputs.grasps.len()));
     // A shard's own candidates; the whole set as it is without a shard (no copy of millions).
-    let mine: Vec<Grasp> = match opts.shard {
-        Some(_) => selected.iter().map(|&i| p.grasps[i].clone()).collect(),
-        None => Vec::new(),
+    let shard_grasps: Vec<Grasp>;
+    let mine: &[Grasp] = match opts.shard {
+        Some(_) => {
+            shard_grasps = selected.iter().map(|&i| p.inputs.grasps[i].clone()).collect();
+            &shard_grasps
+        }
+        None => &p.inputs.grasps,
     };
-    let mine = if opts.shard.is_some() { &mine[..] } else { &p.grasps[..] };
     let (setup, task) = (&p.inputs.setup, &p.inputs.tasks[0]);
     let pb = progress_bar(mine.len() as u64, opts.quiet, "evaluating");
     let outcomes = super::or_stopped(evaluate_candidates(setup, task, mine, &|| pb.inc(1)), STOPPED)?;
@@ -115,7 +116,7 @@ pub fn run(opts: &ParetoOptions) -> anyhow::Result<()> {
             &opts.request,
             p.digests.clone(),
             s,
-            p.grasps.len(),
+            p.inputs.grasps.len(),
             selected.into_iter().zip(outcomes).collect(),
         )?;
         if !opts.quiet {
@@ -124,7 +125,7 @@ pub fn run(opts: &ParetoOptions) -> anyhow::Result<()> {
                 s.k,
                 s.n,
                 mine.len(),
-                p.grasps.len(),
+                p.inputs.grasps.len(),
                 path.display()
             );
         }
@@ -139,7 +140,7 @@ pub fn merge(paths: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
     let request: ParetoRequest = shard::decode(&merged.request)?;
     let p = prepare(&request)?;
     shard::check_inputs(&merged.inputs, &p.digests)?;
-    if merged.results.len() != p.grasps.len() {
+    if merged.results.len() != p.inputs.grasps.len() {
         anyhow::bail!(BadInput("the shards were run on another candidate set".into()));
     }
     let _lock = prepare_out_dir(out, &["report"])?;
@@ -149,9 +150,12 @@ pub fn merge(paths: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
 /// The report, its files and the printout from every candidate's outcome.
 fn finish(p: &Prepared, outcomes: &[CandidateOutcome], out: &Path, quiet: bool) -> anyhow::Result<()> {
     let (setup, task) = (&p.inputs.setup, &p.inputs.tasks[0]);
-    let context =
-        ReportContext { grasp_set: p.grasp_set.clone(), objectives: p.objectives.clone(), weights: p.weights.clone() };
-    let report = pareto_report(setup, task, &p.grasps, outcomes, context);
+    let context = ReportContext {
+        grasp_set: p.inputs.grasp_set.clone(),
+        objectives: p.objectives.clone(),
+        weights: p.weights.clone(),
+    };
+    let report = pareto_report(setup, task, &p.inputs.grasps, outcomes, context);
     let dir = out.join("report");
     let stem = format!("pareto_{}", task.name);
     let json_path = dir.join(format!("{stem}.json"));

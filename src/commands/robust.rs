@@ -71,8 +71,6 @@ pub struct RobustOptions {
 pub struct Study {
     request: RobustRequest,
     inputs: Inputs,
-    grasps: Vec<Grasp>,
-    grasp_set: String,
     vary: Vec<Vary>,
     units: Vec<Unit>,
     weights: Vec<f64>,
@@ -100,7 +98,6 @@ pub fn prepare(request: &RobustRequest) -> anyhow::Result<Study> {
     };
     let mut inputs = Inputs::load(&spec)?;
     inputs.setup.scene.ik.integrator = request.integrator.unwrap_or(Integrator::Taylor);
-    let (grasps, grasp_set) = (inputs.grasps.clone(), inputs.grasp_set.clone());
     let vary = parse_vary(&request.vary).map_err(|e| BadInput(format!("--vary: {e}")))?;
     if !(1..=65_536).contains(&request.samples) {
         anyhow::bail!(BadInput(format!(
@@ -116,7 +113,7 @@ pub fn prepare(request: &RobustRequest) -> anyhow::Result<Study> {
     let weights = check_weights(&request.objectives, request.weights.as_deref()).map_err(BadInput)?;
     let grip = inputs.setup.scene.gripper.grip().is_some();
     super::check_grip_objective(&request.objectives, &inputs)?;
-    let work = (request.samples + 1) * inputs.tasks.len() * grasps.len();
+    let work = (request.samples + 1) * inputs.tasks.len() * inputs.grasps.len();
     limits.check_input("--samples x tasks x grasps", "pipeline runs", work as f64, limits.candidates * 100)?;
     let mut extra = Vec::new();
     let claims = match &request.claims {
@@ -127,7 +124,7 @@ pub fn prepare(request: &RobustRequest) -> anyhow::Result<Study> {
                 if !inputs.tasks.iter().any(|t| t.name == c.task) {
                     anyhow::bail!(BadInput(format!("{}: claim on task '{}', which is not run", p.display(), c.task)));
                 }
-                if !grasps.iter().any(|g| g.number == c.grasp) {
+                if !inputs.grasps.iter().any(|g| g.number == c.grasp) {
                     anyhow::bail!(BadInput(format!(
                         "{}: claim on grasp {}, which is not a candidate",
                         p.display(),
@@ -145,7 +142,7 @@ pub fn prepare(request: &RobustRequest) -> anyhow::Result<Study> {
     };
     let digests = super::input_digests(&inputs, &selection, extra)?;
     let units = units(&vary, joints, request.samples, request.seed);
-    Ok(Study { request: request.clone(), inputs, grasps, grasp_set, vary, units, weights, claims, digests })
+    Ok(Study { request: request.clone(), inputs, vary, units, weights, claims, digests })
 }
 
 impl Study {
@@ -170,7 +167,7 @@ impl Study {
     /// The candidates.
     #[must_use]
     pub fn grasps(&self) -> &[Grasp] {
-        &self.grasps
+        &self.inputs.grasps
     }
 }
 
@@ -185,13 +182,13 @@ pub fn run(opts: &RobustOptions) -> anyhow::Result<()> {
         Some(s) => s.select(study.units.len()),
         None => (0..study.units.len()).collect(),
     };
-    let runs = (selected.len() * study.inputs.tasks.len() * study.grasps.len()) as u64;
+    let runs = (selected.len() * study.inputs.tasks.len() * study.inputs.grasps.len()) as u64;
     let pb = progress_bar(runs, opts.quiet, "robust");
     let results = super::or_stopped(
         evaluate_units(
             &study.inputs.setup,
             &study.inputs.tasks,
-            &study.grasps,
+            &study.inputs.grasps,
             &study.units,
             &selected,
             opts.request.feasibility,
@@ -267,7 +264,7 @@ fn finish(study: &Study, results: &[UnitResult], out: &Path, quiet: bool) -> any
     let claims = study
         .claims
         .as_ref()
-        .map(|(d, c)| claims_report(&study.inputs.tasks, &study.grasps, &study.units, results, d, c));
+        .map(|(d, c)| claims_report(&study.inputs.tasks, &study.inputs.grasps, &study.units, results, d, c));
     if let Some(c) = &claims {
         write_bytes(&dir.join("robust_claims.json"), json::to_pretty(c)?.as_bytes())?;
         write_atomic(&dir.join("robust_claims.csv"), |w| csv::claims(w, c))?;
@@ -282,7 +279,7 @@ fn finish(study: &Study, results: &[UnitResult], out: &Path, quiet: bool) -> any
 /// The reports of a finished study, for tests and the library.
 #[must_use]
 pub fn reports(study: &Study, results: &[UnitResult]) -> Vec<RobustReport> {
-    let labels: Vec<(usize, String)> = study.grasps.iter().map(|g| (g.number, g.label.clone())).collect();
+    let labels: Vec<(usize, String)> = study.inputs.grasps.iter().map(|g| (g.number, g.label.clone())).collect();
     let grip = study.inputs.setup.scene.gripper.grip().is_some();
     study
         .inputs
@@ -300,7 +297,7 @@ pub fn reports(study: &Study, results: &[UnitResult]) -> Vec<RobustReport> {
                     units: &study.units,
                     samples: study.request.samples,
                     seed: study.request.seed,
-                    grasp_set: &study.grasp_set,
+                    grasp_set: &study.inputs.grasp_set,
                     feasibility: study.request.feasibility,
                     objectives: &study.request.objectives,
                     weights: &study.weights,

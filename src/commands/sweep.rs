@@ -18,7 +18,7 @@ use crate::pipeline::shard::{self, Shard};
 use crate::pipeline::sweep::{evaluate_pairs, outcomes};
 use crate::pipeline::{interrupt, InputSpec, Inputs, RunResult};
 use crate::planning::{GraspModel, Limits};
-use crate::record::{write_recording, PadGeometry, RecordingInputs};
+use crate::record::{write_recording, RecordingInputs};
 use crate::sim::{simulate_run, SimOptions, SimStatus, SimSummary, TorqueTrace};
 
 /// Everything that decides `sweep`'s outputs (what every shard of a split shares).
@@ -99,7 +99,6 @@ pub(crate) fn simulate_all(
 ) -> anyhow::Result<Vec<Simulated>> {
     let joints = inputs.setup.chain.joint_names();
     let setup = &inputs.setup;
-    let timing = &setup.scene.timing;
     let pairs = inputs.pairs();
     let simulated: Vec<Simulated> = selected
         .par_iter()
@@ -114,19 +113,7 @@ pub(crate) fn simulate_all(
                     write_atomic(&out.join("sim").join(format!("{stem}.csv")), |w| csv::sim_steps(w, &joints, &r))?;
                 }
                 if outputs.record {
-                    let rec = RecordingInputs {
-                        tree: &setup.tree,
-                        chain: &setup.chain,
-                        task,
-                        scene_text: &setup.scene.source_text,
-                        scene_source: &setup.scene.source,
-                        table_size: setup.scene.table.size,
-                        table_position: setup.scene.table.position,
-                        object_size: setup.scene.object.size,
-                        analytic: Some(analytic[i]),
-                        task_start: timing.approach + timing.descend + timing.hold,
-                        pads: PadGeometry::of(&setup.scene.gripper),
-                    };
+                    let rec = RecordingInputs::of(setup, task, Some(analytic[i]));
                     write_recording(&out.join(format!("{stem}.mcap")), &rec, &r)?;
                 }
             }

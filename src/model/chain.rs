@@ -21,6 +21,16 @@ use crate::spatial::{Force, Motion, Pose, SpatialInertia};
 /// Standard gravity in the base frame (m/s²).
 pub const STANDARD_GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
 
+/// [`STANDARD_GRAVITY`] when `on`, else zero.
+#[must_use]
+pub fn gravity_if(on: bool) -> Vector3<f64> {
+    if on {
+        STANDARD_GRAVITY
+    } else {
+        Vector3::zeros()
+    }
+}
+
 /// One moving body of the chain.
 #[derive(Clone, Debug)]
 pub struct Body {

@@ -5,6 +5,8 @@ pub mod chain;
 pub mod data;
 pub mod urdf;
 
-pub use chain::{quaternion_w_positive, Body, Chain, ChainOptions, Frame, LimitKind, Payload, STANDARD_GRAVITY};
+pub use chain::{
+    gravity_if, quaternion_w_positive, Body, Chain, ChainOptions, Frame, LimitKind, Payload, STANDARD_GRAVITY,
+};
 pub use data::Data;
 pub use urdf::{Geometry, Joint, JointKind, Limit, Link, RobotTree, Shape};

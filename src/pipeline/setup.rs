@@ -8,7 +8,7 @@ use nalgebra::{Rotation3, Vector3};
 use crate::error::{BadInput, Error};
 use crate::metrics::grip::corner_radius;
 use crate::metrics::{GripModel, PadContact};
-use crate::model::{Chain, ChainOptions, Payload, RobotTree, STANDARD_GRAVITY};
+use crate::model::{gravity_if, Chain, ChainOptions, Payload, RobotTree};
 use crate::planning::candidates::{load_candidate_file, pick};
 use crate::planning::variation::Variant;
 use crate::planning::{
@@ -52,11 +52,8 @@ impl Setup {
         };
         let gravity = gravity.unwrap_or(scene.gravity);
         let base = scene.base_frame.clone().unwrap_or_else(|| tree.links[tree.root].name.clone());
-        let chain = Chain::new(&tree, &base, &scene.tool_frame, &ChainOptions::default())?.with_gravity(if gravity {
-            STANDARD_GRAVITY
-        } else {
-            Vector3::zeros()
-        });
+        let chain =
+            Chain::new(&tree, &base, &scene.tool_frame, &ChainOptions::default())?.with_gravity(gravity_if(gravity));
         let frame = chain.frame_id(&scene.tool_frame)?;
         let Some(tool_body) = chain.frames[frame].body else {
             return Err(field_err(
@@ -353,7 +350,7 @@ impl Setup {
             }
         }
         if let Some(on) = v.gravity {
-            s.chain = s.chain.clone().with_gravity(if on { crate::model::STANDARD_GRAVITY } else { Vector3::zeros() });
+            s.chain = s.chain.clone().with_gravity(gravity_if(on));
         }
         if let Some(k) = v.null_space_gain_factor {
             s.scene.ik.null_space_gain *= k;

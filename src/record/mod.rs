@@ -152,6 +152,30 @@ pub struct RecordingInputs<'a> {
     pub pads: Option<PadGeometry>,
 }
 
+impl<'a> RecordingInputs<'a> {
+    /// The inputs of a recording of `task` in `setup`'s scene, with its
+    /// `analytic` run: everything taken from the setup, the task starting after
+    /// the approach, descent and hold.
+    #[must_use]
+    pub fn of(setup: &'a crate::pipeline::Setup, task: &'a Task, analytic: Option<&'a RunResult>) -> Self {
+        let s = &setup.scene;
+        let t = &s.timing;
+        RecordingInputs {
+            tree: &setup.tree,
+            chain: &setup.chain,
+            task,
+            scene_text: &s.source_text,
+            scene_source: &s.source,
+            table_size: s.table.size,
+            table_position: s.table.position,
+            object_size: s.object.size,
+            analytic,
+            task_start: t.approach + t.descend + t.hold,
+            pads: PadGeometry::of(&s.gripper),
+        }
+    }
+}
+
 fn ts(t: f64) -> Timestamp {
     let ns = EPOCH_NS + (t * 1e9).round() as u64;
     Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32)
