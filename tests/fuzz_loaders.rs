@@ -79,7 +79,7 @@ proptest! {
         let _ = Scene::from_toml(&text, "fuzz.toml", None);
         let t = mutate(&valid("tasks/task2.toml"), at, len, &insert);
         if let Ok(task) = Task::from_toml(&t, "t", "fuzz.toml") {
-            let _ = task.displacement(task.duration() / 3.0);
+            let _ = task.state(task.duration() / 3.0, &postgrasp::spatial::Pose::identity());
         }
         let s = mutate(&valid("scenes/paper.toml"), at, len, &insert);
         if let Ok(scene) = Scene::from_toml(&s, "fuzz.toml", Some(repo("scenes"))) {

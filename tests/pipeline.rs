@@ -24,11 +24,7 @@ fn all_thirty_runs_converge_and_reproduce_the_path() {
             assert_eq!(r.status, RunStatus::Ok, "{} grasp {}: {}", task.name, g.number, r.status.describe());
             let m = r.metrics.as_ref().unwrap();
             worst_margin = worst_margin.min(m.min_limit_margin);
-            let path = GraspPath {
-                task: &task,
-                base_from_object0: setup.scene.object.base_from_object,
-                object_from_grasp: g.object_from_grasp,
-            };
+            let path = GraspPath::new(&task, &setup.scene.object, g.object_from_grasp);
             assert_eq!(r.waypoints.len(), path.intervals() + 1);
             for w in &r.waypoints {
                 let x = frame_placement(&setup.chain, &mut d, &w.q, setup.frame);
@@ -55,11 +51,7 @@ fn grasp_path_inverts_to_the_object_path() {
     let setup = paper_setup(None);
     for task in paper_tasks() {
         for g in [&setup.scene.grasps[0], &setup.scene.grasps[9]] {
-            let path = GraspPath {
-                task: &task,
-                base_from_object0: setup.scene.object.base_from_object,
-                object_from_grasp: g.object_from_grasp,
-            };
+            let path = GraspPath::new(&task, &setup.scene.object, g.object_from_grasp);
             for w in path.waypoints() {
                 let back = w.base_from_grasp * g.object_from_grasp.inverse();
                 assert!((back.to_homogeneous() - w.base_from_object.to_homogeneous()).amax() <= 1e-12);
@@ -125,11 +117,7 @@ fn velocities_and_accelerations_match_finite_differences() {
     // Task-space consistency, with J̇ from finite differences of J along v.
     let chain = &setup.chain;
     let mut d = Data::new(chain);
-    let path = GraspPath {
-        task: &task,
-        base_from_object0: setup.scene.object.base_from_object,
-        object_from_grasp: g.object_from_grasp,
-    };
+    let path = GraspPath::new(&task, &setup.scene.object, g.object_from_grasp);
     for wp in w.iter().step_by(97) {
         let lwa = postgrasp::kinematics::ReferenceFrame::LocalWorldAligned;
         let j = postgrasp::kinematics::frame_jacobian(chain, &mut d, &wp.q, setup.frame, lwa).clone();

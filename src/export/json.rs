@@ -39,6 +39,8 @@ struct TaskSummary<'a> {
     duration: f64,
     sample_rate: f64,
     segments: Vec<SegmentSummary<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    path: Option<PathSummary<'a>>,
     /// The task file exactly as read.
     task_toml: &'a str,
     best_tov: Option<usize>,
@@ -52,8 +54,67 @@ struct TaskSummary<'a> {
 struct SegmentSummary<'a> {
     name: &'a str,
     translation: [f64; 3],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rotation: Option<TurnSummary>,
     duration: f64,
-    time_law: crate::planning::TimeLaw,
+    /// `None` for a path file's phase.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    time_law: Option<crate::planning::TimeLaw>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    accel_fraction: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct TurnSummary {
+    axis: [f64; 3],
+    angle_deg: f64,
+    pivot: [f64; 3],
+}
+
+#[derive(Serialize)]
+struct PathSummary<'a> {
+    file: &'a str,
+    rows: usize,
+    relative: bool,
+}
+
+/// The segments of a task, or the phases of a path task (their start-to-end displacement).
+fn segment_summaries(task: &crate::planning::Task) -> Vec<SegmentSummary<'_>> {
+    if let Some(p) = &task.path {
+        let start = crate::spatial::Pose::identity();
+        return task
+            .phases()
+            .into_iter()
+            .zip(&p.phase_names)
+            .map(|(ph, name)| {
+                let a = task.state(ph.start, &start).pose.translation.vector;
+                let b = task.state(ph.start + ph.duration, &start).pose.translation.vector;
+                SegmentSummary {
+                    name,
+                    translation: (b - a).into(),
+                    rotation: None,
+                    duration: ph.duration,
+                    time_law: None,
+                    accel_fraction: None,
+                }
+            })
+            .collect();
+    }
+    task.segments
+        .iter()
+        .map(|g| SegmentSummary {
+            name: &g.name,
+            translation: g.translation.into(),
+            rotation: g.rotation.as_ref().map(|r| TurnSummary {
+                axis: r.axis.into_inner().into(),
+                angle_deg: r.angle.to_degrees(),
+                pivot: r.pivot.into(),
+            }),
+            duration: g.duration,
+            time_law: Some(g.time_law),
+            accel_fraction: (g.time_law == crate::planning::TimeLaw::Trapezoidal).then_some(g.accel_fraction),
+        })
+        .collect()
 }
 
 #[derive(Serialize)]
@@ -156,17 +217,12 @@ pub fn run_summary<'a>(
                 duration: o.task.duration(),
                 sample_rate: o.task.sample_rate,
                 task_toml: &o.task.source_text,
-                segments: o
-                    .task
-                    .segments
-                    .iter()
-                    .map(|g| SegmentSummary {
-                        name: &g.name,
-                        translation: g.translation.into(),
-                        duration: g.duration,
-                        time_law: g.time_law,
-                    })
-                    .collect(),
+                segments: segment_summaries(o.task),
+                path: o.task.path.as_ref().map(|p| PathSummary {
+                    file: &p.file,
+                    rows: p.times.len(),
+                    relative: p.relative,
+                }),
                 best_tov: o.selection.best_tov,
                 best_tme: o.selection.best_tme,
                 best_tem: o.selection.best_tem,

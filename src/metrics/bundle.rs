@@ -66,18 +66,24 @@ pub fn waypoint_scalars(
     crba_after_fk(chain, data);
     let lambda_inv = lambda_inverse_after(data);
     rnea_after_fk(chain, data, v, a, true);
-    let tov = tov_a2_with(&data.jacobian, u, &mut data.jt, &mut data.col);
+    // The pointwise metrics are for u/|u|; for u itself they scale by 1/|u|².
+    let len2 = u.norm_squared();
+    let scale = if (len2 - 1.0).abs() <= 1e-12 { 1.0 } else { len2 };
+    let tov = tov_a2_with(&data.jacobian, u, &mut data.jt, &mut data.col) / scale;
     WaypointScalars {
         pose,
         effort: data.tau.dot(&data.tau),
         tov_a2: tov,
-        effective_mass: effective_mass(&lambda_inv, u),
+        effective_mass: effective_mass(&lambda_inv, u) / scale,
         lambda_inv,
     }
 }
 
 /// Compute `J`, `M`, `Λ⁻¹`, `a²`, `m_e` and `τ` at `(q, v, a)` for frame `frame`
-/// and unit direction `u` (`[v; ω]`, base basis).
+/// and direction `u` (`[v; ω]`, base basis). `a² = 1/(uᵀ(JJᵀ)⁻¹u)` and
+/// `m_e = 1/(uᵀΛ⁻¹u)` are for `u` as given (a path's direction is unit in
+/// `√(|v|² + L²|ω|²)`, not in Euclidean length once the object turns); a `u`
+/// of Euclidean length 1 to 1e-12 is taken as unit.
 pub fn waypoint_bundle(
     chain: &Chain,
     data: &mut Data,

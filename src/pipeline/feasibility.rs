@@ -224,7 +224,7 @@ pub fn check_run(
     let bodies = &chain.bodies;
     let velocity = |v: &[f64]| chain.first_violation(LimitKind::Velocity, v);
     let effort = |tau: &[f64]| chain.first_violation(LimitKind::Effort, tau);
-    let phase = |k: usize| task.segments[tp.segment[k]].name.clone();
+    let phase = |k: usize| task.phase_name(tp.segment[k]).to_string();
     let descent = result.descent.as_ref();
     let descent_len = descent.map_or(0, crate::kinematics::ik::JointTrajectory::len);
     // Velocities, then torques, then the table; each along the descent (empty gripper), then the task.

@@ -186,11 +186,7 @@ pub fn evaluate_run_with(setup: &Setup, task: &Task, grasp: &Grasp, detail: Deta
     result.q_grasp = Some(q_grasp.clone());
     result.descent = Some(approach.descent);
 
-    let path = GraspPath {
-        task,
-        base_from_object0: setup.scene.object.base_from_object,
-        object_from_grasp: grasp.object_from_grasp,
-    };
+    let path = GraspPath::new(task, &setup.scene.object, grasp.object_from_grasp);
     let wps = path.waypoints();
     let times: Vec<f64> = wps.iter().map(|w| w.t).collect();
     let problem = PathProblem { frame: setup.frame, path: &path, times: &times, q0: &q_grasp, q_rest: &setup.q_start };
@@ -198,7 +194,7 @@ pub fn evaluate_run_with(setup: &Setup, task: &Task, grasp: &Grasp, detail: Deta
     let traj = match follow_path(&setup.chain, &mut data, &problem, setup.flow_options()) {
         Ok(t) => t,
         Err(f) => {
-            let phase = &task.segments[wps[f.waypoint].segment].name;
+            let phase = task.phase_name(wps[f.waypoint].segment);
             result.status = PlanFailure::on_path(phase, f).into();
             return Ok(result);
         }
@@ -275,12 +271,11 @@ fn metrics_along(
         }
         let (q, v, a) = (traj.q(k), traj.v(k), traj.a(k));
         let m = waypoint_scalars(loaded, &mut ld, q, v, a, frame, &w.direction);
-        // The object translates along the task (tasks hold its orientation): no ω, no α.
         let grip_force = grip.map(|g| {
             let motion = ObjectMotion {
-                acceleration: w.accel.fixed_rows::<3>(0).into_owned(),
-                angular_velocity: w.twist.fixed_rows::<3>(3).into_owned(),
-                angular_acceleration: w.accel.fixed_rows::<3>(3).into_owned(),
+                acceleration: w.object_accel.fixed_rows::<3>(0).into_owned(),
+                angular_velocity: w.object_twist.fixed_rows::<3>(3).into_owned(),
+                angular_acceleration: w.object_accel.fixed_rows::<3>(3).into_owned(),
             };
             g.required(&w.base_from_object, &motion)
         });
@@ -301,7 +296,7 @@ fn metrics_along(
             if let Some(i) = chain.first_violation(LimitKind::Position, q) {
                 let b = &chain.bodies[i];
                 violation = Some(RunStatus::JointLimit {
-                    phase: task.segments[w.segment].name.clone(),
+                    phase: task.phase_name(w.segment).to_string(),
                     waypoint: k,
                     joint: b.joint_name.clone(),
                     value: q[i],
@@ -324,7 +319,7 @@ fn metrics_along(
             records.push(WaypointRecord {
                 t: w.t,
                 s: w.s,
-                phase: task.segments[w.segment].name.clone(),
+                phase: task.phase_name(w.segment).to_string(),
                 q: q.to_vec(),
                 v: v.to_vec(),
                 a: a.to_vec(),

@@ -358,11 +358,9 @@ impl Setup {
         let tasks = tasks
             .iter()
             .map(|t| {
-                let mut t = t.clone();
+                let mut t = v.duration_factor.map_or_else(|| t.clone(), |k| t.time_scaled(k));
+                // A path task has no segments: its time law is the file's.
                 for seg in &mut t.segments {
-                    if let Some(k) = v.duration_factor {
-                        seg.duration *= k;
-                    }
                     if let Some(l) = v.time_law {
                         seg.time_law = l;
                     }

@@ -190,6 +190,13 @@ pub struct ObjectSpec {
 }
 
 impl ObjectSpec {
+    /// Radius of gyration about the CoM, `√(tr I / 2m)` (m): the RMS distance
+    /// of the mass from the CoM, the default turn length of a task's direction.
+    #[must_use]
+    pub fn radius_of_gyration(&self) -> f64 {
+        (self.inertia_com.trace() / (2.0 * self.mass)).sqrt()
+    }
+
     /// Height of the object's lowest corner in the base frame (m).
     #[must_use]
     pub fn lowest_point(&self) -> f64 {

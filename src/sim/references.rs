@@ -71,7 +71,7 @@ pub fn references(setup: &Setup, task: &Task, grasp: &Grasp, dt: f64) -> Result<
     let rate = 1.0 / dt;
     let opts = reference_flow(setup.flow_options(), task.sample_rate, dt);
     let mut phases: Vec<String> = vec!["approach".into(), "descend".into(), "grasp".into()];
-    phases.extend(task.segments.iter().map(|s| s.name.clone()));
+    phases.extend(task.phases().into_iter().map(|p| p.name));
     phases.extend(["release".to_string(), "retreat".to_string()]);
     let (release_phase, retreat_phase) = (phases.len() - 2, phases.len() - 1);
     let mut steps = Vec::new();
@@ -95,15 +95,11 @@ pub fn references(setup: &Setup, task: &Task, grasp: &Grasp, dt: f64) -> Result<
     push_hold(&mut steps, 2, q_grasp, hold);
 
     let task_start = steps.len();
-    let path = GraspPath {
-        task,
-        base_from_object0: setup.scene.object.base_from_object,
-        object_from_grasp: grasp.object_from_grasp,
-    };
+    let path = GraspPath::new(task, &setup.scene.object, grasp.object_from_grasp);
     let times = sample_times(task.duration(), rate);
     let problem = PathProblem { frame: setup.frame, path: &path, times: &times, q0: q_grasp, q_rest: &setup.q_start };
     let tt = follow_path(chain, &mut data, &problem, opts)
-        .map_err(|f| PlanFailure::on_path(&task.segments[path.at(times[f.waypoint]).segment].name, f))?;
+        .map_err(|f| PlanFailure::on_path(task.phase_name(path.at(times[f.waypoint]).segment), f))?;
     for (k, &t) in times.iter().enumerate().take(times.len() - 1) {
         steps.push(Reference {
             phase: 3 + path.at(t).segment,

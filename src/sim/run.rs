@@ -351,8 +351,7 @@ impl<'a> Runner<'a> {
             }
         };
         let props = scene_props(setup, grip.as_ref().map(|g| g.spec.clone()));
-        let path =
-            GraspPath { task, base_from_object0: o.base_from_object, object_from_grasp: grasp.object_from_grasp };
+        let path = GraspPath::new(task, o, grasp.object_from_grasp);
         let arm = grip.as_ref().map_or(chain, |g| &g.arm);
         Ok(Runner {
             setup,
