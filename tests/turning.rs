@@ -432,6 +432,13 @@ fn bad_path_files_are_refused_with_their_row() {
     std::fs::write(dir.path().join("r.toml"), "sample_rate = 50.0\npath = \"r.csv\"\nrelative = true\n").unwrap();
     let err = Task::from_file(&dir.path().join("r.toml")).unwrap_err().to_string();
     assert!(err.contains("row 2") && err.contains("relative path starts at the grasp"), "{err}");
+    // An absolute file starts where the scene's object stands.
+    std::fs::write(dir.path().join("a.toml"), "sample_rate = 50.0\npath = \"r.csv\"\n").unwrap();
+    let abs = Task::from_file(&dir.path().join("a.toml")).unwrap();
+    let at = Pose::from_parts(Translation3::new(0.1, 0.0, 0.0), Rotation3::identity());
+    abs.check_start(&at, "s.toml").unwrap();
+    let err = abs.check_start(&Pose::identity(), "s.toml").unwrap_err().to_string();
+    assert!(err.contains("'r.csv' starts at (0.1000, 0.0000, 0.0000) m, 0.1000 m") && err.contains("s.toml"), "{err}");
     let both = "sample_rate = 50.0\npath = \"r.csv\"\n[[segments]]\nname = \"a\"\ntranslation = [0.0, 0.0, 0.1]\nduration = 1.0\n";
     std::fs::write(dir.path().join("b.toml"), both).unwrap();
     let err = Task::from_file(&dir.path().join("b.toml")).unwrap_err().to_string();
@@ -479,4 +486,55 @@ fn turning_tasks_are_tracked_in_the_simulation() {
             }
         }
     }
+}
+
+/// Inverse dynamics with the object's angular acceleration, against Pinocchio
+/// (tools/pinocchio_turning.py: the maker's Panda URDF with the box as a body
+/// on the hand, at the joint states of `tasks/pour.toml`, grasp 4): postgrasp's
+/// RNEA of arm + box equals Pinocchio's to 1e-9, and the box's acceleration
+/// and angular acceleration that Pinocchio's kinematics gives from (q, v, a)
+/// equal the task's closed-form turning motion (the IK realises the turn).
+#[test]
+fn a_turning_path_against_pinocchio() {
+    let fixture: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(repo("tests/fixtures/pinocchio_pour.json")).unwrap()).unwrap();
+    let setup = postgrasp::pipeline::Setup::new(
+        postgrasp::planning::Scene::from_file(&repo("scenes/panda.toml")).unwrap(),
+        None,
+    )
+    .unwrap();
+    let task = Task::from_file(&repo("tasks/pour.toml")).unwrap();
+    let grasp = &setup.scene.grasps[fixture["grasp"].as_u64().unwrap() as usize - 1];
+    let loaded = setup.loaded_chain(grasp).unwrap();
+    let names: Vec<String> =
+        fixture["joints"].as_array().unwrap().iter().map(|j| j.as_str().unwrap().to_string()).collect();
+    assert_eq!(loaded.joint_names(), names);
+    let mut data = postgrasp::Data::new(&loaded);
+    // The fixture's states are today's run (else: regenerate it, as its script says).
+    let run = postgrasp::pipeline::evaluate_run(&setup, &task, grasp).unwrap();
+    let path = GraspPath::new(&task, &setup.scene.object, grasp.object_from_grasp);
+    let (mut worst_tau, mut worst_acc, mut turning) = (0.0f64, 0.0f64, 0);
+    for c in fixture["cases"].as_array().unwrap() {
+        let k = c["waypoint"].as_u64().unwrap() as usize;
+        let (q, v, a) = (common::json_f64s(&c["q"]), common::json_f64s(&c["v"]), common::json_f64s(&c["a"]));
+        assert!(common::rel_err(&run.waypoints[k].q, &q) < 1e-9, "waypoint {k}: the fixture is stale");
+        let tau = postgrasp::dynamics::rnea(&loaded, &mut data, &q, &v, &a).clone();
+        let e = common::rel_err(tau.as_slice(), &common::json_f64s(&c["tau"]));
+        worst_tau = worst_tau.max(e);
+        assert!(e <= 1e-9, "waypoint {k}: τ differs from Pinocchio's by {e:e}");
+        let w = path.at(c["t"].as_f64().unwrap());
+        let pin_acc = Vector6::from_column_slice(&common::json_f64s(&c["object_accel"]));
+        let e = (pin_acc - w.object_accel).norm();
+        worst_acc = worst_acc.max(e);
+        assert!(
+            e <= 1e-8 * w.object_accel.norm().max(1.0),
+            "waypoint {k}: box accel {pin_acc:?} vs path {:?}",
+            w.object_accel
+        );
+        if w.object_accel.fixed_rows::<3>(3).norm() > 0.1 {
+            turning += 1;
+        }
+    }
+    assert!(turning >= 10, "only {turning} states turn the box");
+    eprintln!("pour grasp 4 vs Pinocchio: τ {worst_tau:e} relative, box acceleration {worst_acc:e}");
 }

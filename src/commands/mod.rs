@@ -117,6 +117,8 @@ pub(crate) fn input_digests(
 ) -> anyhow::Result<Vec<(String, u64)>> {
     let mut texts = vec![(inputs.setup.scene.source.clone(), inputs.setup.scene.source_text.clone())];
     texts.extend(inputs.tasks.iter().map(|t| (t.source.clone(), t.source_text.clone())));
+    // A path task's motion is its file's.
+    texts.extend(inputs.tasks.iter().filter_map(|t| t.path.as_ref().map(|p| (p.file.clone(), p.text.clone()))));
     if let crate::planning::GraspSource::File(p) = &selection.source {
         let text = crate::planning::candidates::read_candidate_text(p, &inputs.limits)?;
         texts.push((p.display().to_string(), text));

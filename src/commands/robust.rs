@@ -99,6 +99,14 @@ pub fn prepare(request: &RobustRequest) -> anyhow::Result<Study> {
     let mut inputs = Inputs::load(&spec)?;
     inputs.setup.scene.ik.integrator = request.integrator.unwrap_or(Integrator::Taylor);
     let vary = parse_vary(&request.vary).map_err(|e| BadInput(format!("--vary: {e}")))?;
+    if vary.iter().any(|v| v.key == crate::planning::variation::VaryKey::TaskTimeLaw) {
+        if let Some(t) = inputs.tasks.iter().find(|t| t.path.is_some()) {
+            anyhow::bail!(BadInput(format!(
+                "--vary task.time_law: {} is a path file's motion, which has no time law (vary task.duration instead)",
+                t.source
+            )));
+        }
+    }
     if !(1..=65_536).contains(&request.samples) {
         anyhow::bail!(BadInput(format!(
             "--samples: between 1 and 65536 (the Sobol design's length), got {}",

@@ -191,6 +191,9 @@ impl Inputs {
         }
         let setup = Setup::new(scene, spec.gravity)?;
         let tasks = load_tasks(&spec.tasks)?;
+        for t in &tasks {
+            t.check_start(&setup.scene.object.base_from_object, &setup.scene.source)?;
+        }
         check_waypoints(&setup.scene, &tasks, &spec.limits)?;
         let (grasps, grasp_set) = resolve_grasps(&setup.scene, &spec.grasps, &spec.limits)?;
         Ok(Inputs { setup, tasks, grasps, grasp_set, limits: spec.limits })

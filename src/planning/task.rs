@@ -369,6 +369,36 @@ impl Task {
         (0.0, 0.0)
     }
 
+    /// An absolute path file (not `relative`) must start where the object
+    /// stands, `object` (within 1 mm and 0.01 rad): its rows are taken as a
+    /// displacement from the first.
+    pub fn check_start(&self, object: &Pose, scene: &str) -> Result<(), Error> {
+        let Some(p) = self.path.as_ref().filter(|p| !p.relative) else {
+            return Ok(());
+        };
+        let dp = (p.first.0 - object.translation.vector).norm();
+        let dr = crate::spatial::log_so3((p.first.1 * object.rotation.inverse()).matrix()).norm();
+        if dp > 1e-3 || dr > 1e-2 {
+            let (a, b) = (p.first.0, object.translation.vector);
+            return Err(field_err(
+                &self.source,
+                "path",
+                format!(
+                    "'{}' starts at ({:.4}, {:.4}, {:.4}) m, {dp:.4} m and {:.2}° from the object of {scene} at ({:.4}, {:.4}, {:.4}); an absolute path starts where the object stands (or give relative = true)",
+                    p.file,
+                    a.x,
+                    a.y,
+                    a.z,
+                    dr.to_degrees(),
+                    b.x,
+                    b.y,
+                    b.z
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// This task with every duration scaled by `k` (velocities by 1/k,
     /// accelerations by 1/k²).
     #[must_use]

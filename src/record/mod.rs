@@ -447,11 +447,15 @@ fn write_metadata<W: std::io::Write + std::io::Seek + Send + 'static>(
     meta.insert("max_tracking_error".to_string(), format!("{:e}", s.max_tracking_error));
     meta.insert("final_object_error".to_string(), format!("{:e}", s.final_object_error));
     writer.write_metadata("postgrasp", meta)?;
+    let path_file = inputs.task.path.as_ref().map(|p| (p.file.clone(), p.text.as_bytes()));
     for (name, media, data) in [
         (&*format!("{}.urdf", inputs.tree.name), "application/xml", inputs.tree.urdf_text.as_bytes()),
         ("scene.toml", "application/toml", inputs.scene_text.as_bytes()),
         (&*format!("{}.toml", inputs.task.name), "application/toml", inputs.task.source_text.as_bytes()),
-    ] {
+    ]
+    .into_iter()
+    .chain(path_file.as_ref().map(|(n, d)| (n.as_str(), "text/csv", *d)))
+    {
         writer.attach(&foxglove::McapAttachment {
             log_time: EPOCH_NS,
             create_time: EPOCH_NS,
