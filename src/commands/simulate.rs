@@ -34,6 +34,20 @@ pub struct SimulateOptions {
 
 /// Run `simulate`.
 pub fn run(opts: &SimulateOptions) -> anyhow::Result<()> {
+    let (summary, stem) = simulate_one(opts)?;
+    print!("{}", markdown::sim_comparison_table(std::slice::from_ref(&summary)));
+    if opts.step_logs {
+        println!("wrote {}", opts.out.join("sim").join(format!("{stem}.csv")).display());
+    }
+    if opts.record {
+        println!("wrote {}", opts.out.join(format!("{stem}.mcap")).display());
+    }
+    Ok(())
+}
+
+/// Simulate the one grasp `opts` names and write its outputs (the layout, and
+/// the recording and step log if asked); its summary and its files' stem.
+pub fn simulate_one(opts: &SimulateOptions) -> anyhow::Result<(crate::sim::SimSummary, String)> {
     let spec = InputSpec {
         scene: opts.scene.clone(),
         tasks: vec![opts.task.clone()],
@@ -68,13 +82,7 @@ pub fn run(opts: &SimulateOptions) -> anyhow::Result<()> {
         anyhow::bail!(Interrupted("simulate interrupted: nothing was written".into()));
     }
     write_layout(&inputs, &simulated, &opts.out)?;
-    print!("{}", markdown::sim_comparison_table(&summaries));
     let stem = inputs.stem(&task.name, grasp);
-    if opts.step_logs {
-        println!("wrote {}", opts.out.join("sim").join(format!("{stem}.csv")).display());
-    }
-    if opts.record {
-        println!("wrote {}", opts.out.join(format!("{stem}.mcap")).display());
-    }
-    Ok(())
+    let summary = summaries.into_iter().next().ok_or_else(|| anyhow::anyhow!("simulate: no run"))?;
+    Ok((summary, stem))
 }

@@ -10,6 +10,12 @@ pub fn request() {
     REQUESTED.store(true, Ordering::SeqCst);
 }
 
+/// Clear a stop request (an embedding, such as the Python bindings, that goes
+/// on after an interrupted call; the CLI exits instead).
+pub fn reset() {
+    REQUESTED.store(false, Ordering::SeqCst);
+}
+
 /// Has a stop been asked for?
 #[must_use]
 pub fn requested() -> bool {
