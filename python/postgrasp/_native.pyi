@@ -85,8 +85,13 @@ class Evaluation:
 
 Grasps = Union[None, str, npt.NDArray[np.float64]]
 
-def evaluate(scene: Scene, task: Task, grasps: Grasps = None, labels: Optional[Sequence[str]] = None) -> Evaluation:
+def evaluate(
+    scene: Scene, task: Task, grasps: Grasps = None, labels: Optional[Sequence[str]] = None, waypoints: bool = True
+) -> Evaluation:
     """Every grasp on the task: IK, the three metrics, grip and safety, as `postgrasp evaluate`.
+
+    waypoints=False keeps no per-waypoint record (screening: the same metrics, faster;
+    `Evaluation.waypoints` then raises).
 
     grasps: None (the scene's), a selection ("dense", "paper:1,4", a candidate file) or an
     (N, 7) float64 array of tool poses in the object frame (x, y, z, qx, qy, qz, qw).

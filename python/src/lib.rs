@@ -17,9 +17,11 @@ use pyo3::types::PyDict;
 use postgrasp::kinematics::ik::Integrator;
 use postgrasp::metrics::selection::{Norm, Objective};
 use postgrasp::pipeline::setup::resolve_grasps;
-use postgrasp::pipeline::{evaluate_all, interrupt, Inputs, Setup};
+use postgrasp::pipeline::sweep::outcomes;
+use postgrasp::pipeline::{evaluate_run_with, interrupt, Detail, Inputs, Setup};
 use postgrasp::planning::{defaults, GraspSelection, Limits, Scene as RScene, Task as RTask};
 use postgrasp::spatial::Pose;
+use rayon::prelude::*;
 
 pyo3::create_exception!(
     _native,
@@ -53,10 +55,21 @@ fn to_py(e: anyhow::Error) -> PyErr {
 fn run_detached<T: Send>(py: Python<'_>, work: impl FnOnce() -> anyhow::Result<T> + Send) -> PyResult<T> {
     interrupt::reset();
     let out = std::thread::scope(|s| {
-        let handle = s.spawn(work);
+        let (done, wait) = std::sync::mpsc::channel();
+        let handle = s.spawn(move || {
+            let r = work();
+            let _ = done.send(());
+            r
+        });
+        let wait = std::sync::Mutex::new(wait);
         let mut signal: Option<PyErr> = None;
-        while !handle.is_finished() {
-            py.detach(|| std::thread::sleep(std::time::Duration::from_millis(50)));
+        loop {
+            // Wake at once when the work ends, else every 50 ms to look at Python's signals.
+            let tick = py
+                .detach(|| wait.lock().map(|w| w.recv_timeout(std::time::Duration::from_millis(50))).unwrap_or(Ok(())));
+            if !matches!(tick, Err(std::sync::mpsc::RecvTimeoutError::Timeout)) {
+                break;
+            }
             if signal.is_none() {
                 if let Err(e) = py.check_signals() {
                     interrupt::request();
@@ -436,15 +449,17 @@ fn pick_grasps(
 }
 
 /// Evaluate every grasp of `grasps` on `task` (IK, the three metrics, grip and
-/// safety), in parallel, as `postgrasp evaluate` does.
+/// safety), in parallel, as `postgrasp evaluate` does. `waypoints=False` keeps
+/// no per-waypoint record (screening many candidates: the same metrics, faster).
 #[pyfunction]
-#[pyo3(signature = (scene, task, grasps=None, labels=None))]
+#[pyo3(signature = (scene, task, grasps=None, labels=None, waypoints=true))]
 fn evaluate(
     py: Python<'_>,
     scene: &Scene,
     task: &Task,
     grasps: Option<&Bound<'_, PyAny>>,
     labels: Option<Vec<String>>,
+    waypoints: bool,
 ) -> PyResult<Evaluation> {
     let (grasps, grasp_set) = pick_grasps(&scene.inner, grasps, labels)?;
     let (rscene, gravity, rtask) = (scene.inner.clone(), scene.gravity, task.inner.clone());
@@ -453,7 +468,13 @@ fn evaluate(
         rtask.check_start(&setup.scene.object.base_from_object, &setup.scene.source)?;
         let joints: Vec<String> = setup.chain.joint_names().into_iter().map(str::to_string).collect();
         let inputs = Inputs { setup, tasks: vec![rtask], grasps, grasp_set, limits: Limits::default() };
-        let mut outcomes = evaluate_all(&inputs, Norm::Integral, &|_, _| Ok(()))?;
+        let detail = if waypoints { Detail::Waypoints } else { Detail::Summary };
+        let results = inputs
+            .grasps
+            .par_iter()
+            .map(|g| evaluate_run_with(&inputs.setup, &inputs.tasks[0], g, detail))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut outcomes = outcomes(&inputs, results, Norm::Integral);
         let o = outcomes.remove(0);
         if o.runs.iter().any(|r| matches!(r.status, postgrasp::pipeline::RunStatus::Interrupted)) {
             return Err(postgrasp::Error::Interrupted.into());
