@@ -162,3 +162,23 @@ def test_ctrl_c_interrupts_and_the_next_call_runs():
     assert time.monotonic() - start < 1.5
     r = postgrasp.evaluate(scene, task, "paper:1")
     assert r.status == ["ok"]
+
+
+def test_robust_equals_the_cli(tmp_path):
+    vary = "object.position=0.01,object.yaw_deg=3"
+    cli("robust", "--quiet", "--task", REPO / "tasks/task1.toml", "--vary", vary, "--samples", "4", "--seed", "3",
+        "--out", tmp_path)
+    want = json.loads((tmp_path / "report" / "robust_task1.json").read_text())
+    got = postgrasp.robust(postgrasp.Scene.paper(), postgrasp.Task.from_toml(REPO / "tasks/task1.toml"), vary,
+                           samples=4, seed=3)
+    assert got == want
+
+
+def test_a_turning_task_and_its_path_file():
+    scene = postgrasp.Scene.from_toml(REPO / "scenes/panda.toml")
+    a = postgrasp.evaluate(postgrasp.Scene.paper(), postgrasp.Task.from_toml(REPO / "tasks/task1_path.toml"))
+    b = postgrasp.evaluate(postgrasp.Scene.paper(), postgrasp.Task.paper(1))
+    assert np.allclose(a.h_tov, b.h_tov, rtol=1e-5, atol=0)
+    pour = postgrasp.Task.from_toml(REPO / "tasks/pour.toml")
+    assert pour.phases == ["lift", "tilt", "return"]
+    assert postgrasp.evaluate(scene, pour).status == ["ok"] * 10

@@ -17,6 +17,8 @@ import numpy as np
 import postgrasp
 
 keep = "--waypoints" in sys.argv
+if "--one-core" in sys.argv:
+    assert __import__("os").environ.get("RAYON_NUM_THREADS") == "1", "set RAYON_NUM_THREADS=1 for --one-core"
 scene, task = postgrasp.Scene.paper(), postgrasp.Task.paper(1)
 dense = postgrasp.pareto(scene, task, "dense")
 top = [c for c in dense["candidates"] if c["label"].startswith("top close-x")]
