@@ -47,7 +47,8 @@ pub fn run(opts: &EvaluateOptions) -> anyhow::Result<()> {
     pb.finish_and_clear();
     crate::pipeline::interrupt::test_point("runs_done");
     let interrupted = crate::pipeline::sweep::any_interrupted(&outcomes);
-    write_evaluation(&inputs, &outcomes, opts.norm, &opts.out, interrupted)?;
+    let figures = write_evaluation(&inputs, &outcomes, opts.norm, &opts.out, interrupted)?;
+    write_page(&inputs, &outcomes, &figures, None, &opts.out)?;
     let md = markdown::evaluation_report(&inputs, &outcomes, opts.norm, interrupted);
     let report_md = opts.out.join("report").join("report.md");
     write_bytes(&report_md, md.as_bytes())?;
@@ -90,6 +91,9 @@ pub(crate) fn write_waypoints(
     Ok(())
 }
 
+/// A task's name and the figures its page shows (stem, SVG text).
+pub(crate) type PageFigures = (String, Vec<(String, String)>);
+
 /// The outputs of an evaluation beside the waypoint CSVs (written as each run
 /// finishes) and report.md: the run summary (JSON and CSV) and the figures of every task.
 /// `interrupted` is what summary.json says: a run of the set was stopped.
@@ -99,65 +103,88 @@ pub(crate) fn write_evaluation(
     norm: Norm,
     out: &Path,
     interrupted: bool,
-) -> anyhow::Result<()> {
+) -> anyhow::Result<Vec<PageFigures>> {
     let joints = inputs.setup.chain.joint_names();
     let report = out.join("report");
     let summary = json::run_summary(inputs, outcomes, norm, interrupted);
     write_bytes(&report.join("summary.json"), json::to_pretty(&summary)?.as_bytes())?;
     write_atomic(&report.join("summary.csv"), |w| csv::run_summary(w, outcomes, &joints))?;
     // Each task's figures are independent files: drawn in parallel.
-    outcomes.par_iter().try_for_each(|o| -> anyhow::Result<()> {
-        let name = &o.task.name;
-        let numbers: Vec<usize> = o.runs.iter().map(|r| r.grasp).collect();
-        let rows: Vec<Vec<f64>> =
-            o.runs.iter().map(|r| r.waypoints.iter().map(|w| w.effective_mass).collect()).collect();
-        let figures = [
-            (
-                format!("{name}_effective_mass"),
-                plots::effective_mass_heatmap(
-                    &format!("{name}: effective mass along the trajectory (kg)"),
-                    &numbers,
-                    &rows,
+    outcomes
+        .par_iter()
+        .map(|o| -> anyhow::Result<PageFigures> {
+            let name = &o.task.name;
+            let numbers: Vec<usize> = o.runs.iter().map(|r| r.grasp).collect();
+            let rows: Vec<Vec<f64>> =
+                o.runs.iter().map(|r| r.waypoints.iter().map(|w| w.effective_mass).collect()).collect();
+            let figures = [
+                (
+                    format!("{name}_effective_mass"),
+                    plots::effective_mass_heatmap(
+                        &format!("{name}: effective mass along the trajectory (kg)"),
+                        &numbers,
+                        &rows,
+                    ),
                 ),
-            ),
-            (
-                format!("{name}_effective_mass_relative"),
-                plots::relative_effective_mass_heatmap(
-                    &format!("{name}: effective mass relative to the mean over grasps"),
-                    &numbers,
-                    &rows,
+                (
+                    format!("{name}_effective_mass_relative"),
+                    plots::relative_effective_mass_heatmap(
+                        &format!("{name}: effective mass relative to the mean over grasps"),
+                        &numbers,
+                        &rows,
+                    ),
                 ),
-            ),
-            (
-                format!("{name}_metrics"),
-                plots::normalised_metrics(
-                    &markdown::metrics_figure_title(inputs, o.task, norm),
-                    &numbers,
-                    &o.selection.normalised,
+                (
+                    format!("{name}_metrics"),
+                    plots::normalised_metrics(
+                        &markdown::metrics_figure_title(inputs, o.task, norm),
+                        &numbers,
+                        &o.selection.normalised,
+                    ),
                 ),
-            ),
-            (
-                format!("{name}_safe_speed"),
-                plots::safe_speed(
-                    &format!("{name}: speed of the grasp frame and the permissible speed near people (ISO/TS 15066)"),
-                    &numbers,
-                    &o.runs,
+                (
+                    format!("{name}_safe_speed"),
+                    plots::safe_speed(
+                        &format!(
+                            "{name}: speed of the grasp frame and the permissible speed near people (ISO/TS 15066)"
+                        ),
+                        &numbers,
+                        &o.runs,
+                    ),
                 ),
-            ),
-            (
-                format!("{name}_safe_time"),
-                plots::safe_time(
-                    &format!("{name}: shortest task duration within the permissible speed"),
-                    &numbers,
-                    &o.runs,
-                    o.task.duration(),
+                (
+                    format!("{name}_safe_time"),
+                    plots::safe_time(
+                        &format!("{name}: shortest task duration within the permissible speed"),
+                        &numbers,
+                        &o.runs,
+                        o.task.duration(),
+                    ),
                 ),
-            ),
-        ];
-        for (stem, fig) in figures {
-            let fig = fig.map_err(|e| anyhow::anyhow!("drawing {stem}: {e}"))?;
-            write_figure(&report, &stem, &fig)?;
-        }
-        Ok(())
-    })
+            ];
+            // The page shows the metrics, the effective mass and the safe speed.
+            let mut shown = Vec::new();
+            for (stem, fig) in figures {
+                let fig = fig.map_err(|e| anyhow::anyhow!("drawing {stem}: {e}"))?;
+                write_figure(&report, &stem, &fig)?;
+                if stem.ends_with("_metrics") || stem.ends_with("_effective_mass") || stem.ends_with("_safe_speed") {
+                    shown.push((stem, fig.svg));
+                }
+            }
+            Ok((name.clone(), shown))
+        })
+        .collect()
+}
+
+/// `report/index.html` ([`crate::export::html::index`]), written atomically.
+pub(crate) fn write_page(
+    inputs: &Inputs,
+    outcomes: &[TaskOutcome],
+    figures: &[PageFigures],
+    sims: Option<&[crate::sim::SimSummary]>,
+    out: &Path,
+) -> anyhow::Result<()> {
+    let page = crate::export::html::index(inputs, outcomes, figures, sims);
+    write_bytes(&out.join("report").join("index.html"), page.as_bytes())?;
+    Ok(())
 }

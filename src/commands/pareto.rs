@@ -166,6 +166,10 @@ fn finish(p: &Prepared, outcomes: &[CandidateOutcome], out: &Path, quiet: bool) 
         let fig = fig.map_err(|e| anyhow::anyhow!("drawing the Pareto {kind} figure: {e}"))?;
         write_figure(&dir, &format!("{stem}_{kind}"), &fig)?;
     }
+    let title = format!("postgrasp pareto: {} on {} ({})", task.name, setup.scene.description, p.inputs.grasp_set);
+    let page =
+        crate::export::html::pareto_page(&serde_json::to_value(&report)?, setup.scene.object.size.into(), &title);
+    write_bytes(&dir.join("index.html"), page.as_bytes())?;
     if !quiet {
         print!("{}", markdown::pareto_text(&report, task, &json_path));
     }

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::commands::evaluate::{write_evaluation, write_waypoints};
+use crate::commands::evaluate::{write_evaluation, write_page, write_waypoints};
 use crate::commands::{progress_bar, write_figure};
 use crate::error::{BadInput, Interrupted};
 use crate::export::{csv, json, markdown, plots};
@@ -333,9 +333,10 @@ fn finish(
     let (summaries, traces) = split(simulated);
     let interrupted = crate::pipeline::sweep::any_interrupted(&outcomes)
         || summaries.iter().any(|s| s.status == SimStatus::Interrupted);
-    write_evaluation(inputs, &outcomes, Norm::Integral, out, interrupted)?;
+    let figures = write_evaluation(inputs, &outcomes, Norm::Integral, out, interrupted)?;
     let mut md = markdown::evaluation_report(inputs, &outcomes, Norm::Integral, interrupted);
     md.push_str(&write_simulation_report(inputs, &summaries, &traces, out)?);
+    write_page(inputs, &outcomes, &figures, Some(&summaries), out)?;
     let report = out.join("report").join("report.md");
     write_bytes(&report, md.as_bytes())?;
     if !quiet {

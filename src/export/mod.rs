@@ -4,6 +4,7 @@
 //! the pipeline has not.
 
 pub mod csv;
+pub mod html;
 pub mod json;
 pub mod markdown;
 pub mod plots;
