@@ -34,8 +34,8 @@ pyo3::create_exception!(
 /// bad input → InputError, anything else → RuntimeError.
 fn to_py(e: anyhow::Error) -> PyErr {
     let stopped = e.chain().any(|c| {
-        matches!(c.downcast_ref::<postgrasp::Error>(), Some(postgrasp::Error::Interrupted))
-            || c.to_string().contains("interrupted")
+        c.is::<postgrasp::error::Interrupted>()
+            || matches!(c.downcast_ref::<postgrasp::Error>(), Some(postgrasp::Error::Interrupted))
     });
     if stopped {
         return PyKeyboardInterrupt::new_err("postgrasp: interrupted");
@@ -287,14 +287,10 @@ fn grasps_from_array(
         if let Some(x) = r.iter().find(|x| !x.is_finite()) {
             return Err(InputError::new_err(format!("grasps: row {i}: {x:?} is not finite")));
         }
-        let q = nalgebra::Quaternion::new(r[6], r[3], r[4], r[5]);
-        if (q.norm() - 1.0).abs() > 1e-3 {
-            return Err(InputError::new_err(format!("grasps: row {i}: the quaternion has length {}, not 1", q.norm())));
-        }
-        let pose = Pose::from_parts(
-            Translation3::new(r[0], r[1], r[2]),
-            UnitQuaternion::from_quaternion(q).to_rotation_matrix(),
-        );
+        // A candidate file's rule for the quaternion.
+        let q = postgrasp::planning::candidates::unit_quaternion([r[3], r[4], r[5], r[6]])
+            .map_err(|e| InputError::new_err(format!("grasps: row {i}: {e}")))?;
+        let pose = Pose::from_parts(Translation3::new(r[0], r[1], r[2]), q.to_rotation_matrix());
         let label = labels.as_ref().map_or_else(|| format!("g{}", i + 1), |l| l[i].clone());
         out.push(postgrasp::planning::Grasp::new(i + 1, label, pose, scene.pregrasp_height));
     }

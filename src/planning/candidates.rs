@@ -341,8 +341,9 @@ fn row_err(path: &Path, row: &str, reason: String) -> Error {
     Error::InvalidField { path: path.display().to_string(), field: row.to_string(), reason }
 }
 
-/// A unit quaternion from `[qx, qy, qz, qw]`, normalised if within 1e-3 of unit length.
-fn unit_quaternion(q: [f64; 4]) -> Result<UnitQuaternion<f64>, String> {
+/// A unit quaternion from `[qx, qy, qz, qw]`, normalised if within 1e-3 of unit length
+/// (a candidate file's rule; the Python bindings apply it to grasp arrays).
+pub fn unit_quaternion(q: [f64; 4]) -> Result<UnitQuaternion<f64>, String> {
     if let Some(x) = q.iter().find(|x| !x.is_finite()) {
         return Err(format!("quaternion component {x} is not a finite number"));
     }

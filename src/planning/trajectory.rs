@@ -152,18 +152,19 @@ impl<'a> GraspPath<'a> {
     /// weight is continuous; a hold's peak is at least [`HOLD_FRACTION`] of the path's.
     #[must_use]
     pub fn speed_profile(&self, t: f64) -> (f64, f64) {
-        if self.task.path.is_none() {
+        let Some(p) = &self.task.path else {
             return self.task.segment_speed_profile(t);
-        }
-        let t = t.clamp(0.0, self.task.duration());
-        let st = self.task.state(t, &self.base_from_object0);
-        let peak = self.phase_peak[st.phase];
-        let speed = weighted_norm(&st.twist, self.turn_length);
+        };
+        // The object's twist and its rate only: no pose, no direction (this runs at every IK step).
+        let t = t.clamp(0.0, p.duration());
+        let st = p.state(t);
+        let peak = self.phase_peak[p.phase_at(t)];
+        let l2 = self.turn_length * self.turn_length;
+        let speed = (st.velocity.norm_squared() + l2 * st.angular_velocity.norm_squared()).sqrt();
         if peak <= 0.0 || speed <= 0.0 {
             return (0.0, 0.0);
         }
-        let l2 = self.turn_length * self.turn_length;
-        let rate = (lin(&st.twist).dot(&lin(&st.accel)) + l2 * ang(&st.twist).dot(&ang(&st.accel))) / speed;
+        let rate = (st.velocity.dot(&st.acceleration) + l2 * st.angular_velocity.dot(&st.angular_acceleration)) / speed;
         (speed / peak, rate / peak)
     }
 
