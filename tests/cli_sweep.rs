@@ -49,6 +49,12 @@ fn sweep_writes_analytic_and_simulated_outputs() {
     assert!(md.contains("Simulation versus the analytic core") && md.contains("sim_torques_task3_g04.png"), "{md}");
     let png = std::fs::read(out.join("report/sim_torques_task3_g04.png")).unwrap();
     assert_eq!(&png[..4], b"\x89PNG");
+    // The page names each run's recording, a file that exists beside report/.
+    let page = std::fs::read_to_string(out.join("report/index.html")).unwrap();
+    for g in ["04", "10"] {
+        let name = format!("task3_g{g}.mcap");
+        assert!(out.join(&name).is_file() && page.contains(&format!("\"recording\":\"{name}\"")), "{name}");
+    }
 }
 
 #[test]

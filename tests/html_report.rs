@@ -32,8 +32,19 @@ fn the_page_is_self_contained_and_lists_every_run() {
     let r = &runs[5]["data"];
     let frames = r["t"].as_array().unwrap().len();
     assert!((100..=postgrasp::export::html::MAX_FRAMES).contains(&frames), "{frames} frames");
-    // base, 7 bodies and the tool: 9 points of 3 coordinates per frame.
-    assert_eq!(r["arm"][0].as_array().unwrap().len(), 27);
+    // Per frame the arm's 7 joint positions, the object's pose and 7 torques;
+    // no recording (evaluate simulates nothing).
+    for (key, width) in [("q", 7), ("object", 7), ("tau", 7)] {
+        let rows = r[key].as_array().unwrap();
+        assert_eq!(rows.len(), frames, "{key}");
+        assert!(rows.iter().all(|x| x.as_array().unwrap().len() == width), "{key}");
+    }
+    assert!(runs[5]["recording"].is_null());
+    // The robot: every Baxter link, its primitive visuals (as many as the URDF's).
+    let robot = &data["scene"]["robot"];
+    let urdf = std::fs::read_to_string("urdf/baxter.urdf").unwrap();
+    assert_eq!(robot["links"].as_array().unwrap().len(), urdf.matches("<link ").count());
+    assert_eq!(robot["shapes"].as_array().unwrap().len(), urdf.matches("<visual").count());
     // The same inputs give the same page.
     let out2 = tmp.path().join("out2");
     assert!(common::bin().args(["evaluate", "--quiet", "--out"]).arg(&out2).output().unwrap().status.success());
@@ -62,4 +73,26 @@ fn the_pareto_page_embeds_the_front() {
     assert_eq!(data["knee"], report["knee"]);
     assert_eq!(data["points"].as_array().unwrap().len(), report["candidates"].as_array().unwrap().len());
     assert_eq!(data["objectives"], serde_json::json!(["tov", "tme", "tem"]));
+}
+
+/// `robust`'s page: self-contained, a row per grasp and task, the claims, the figures inline.
+#[test]
+fn the_robust_page_lists_every_grasp_and_claim() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let o = common::bin()
+        .args(["robust", "--quiet", "--samples", "4", "--vary", "object.position=0.02"])
+        .args(["--claims", "tasks/paper_claims.toml", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let page = std::fs::read_to_string(out.join("report/index.html")).unwrap();
+    for bad in ["src=\"http", "href=\"http", "<link", "@import"] {
+        assert!(!page.contains(bad), "the page loads '{bad}'");
+    }
+    assert_eq!(page.matches("<tr data-grasp=\"").count(), 30);
+    let claims = std::fs::read_to_string("tasks/paper_claims.toml").unwrap().matches("[[claims]]").count();
+    assert_eq!(page.matches("<tr data-claim=\"").count(), claims);
+    assert_eq!(page.matches("<svg").count(), 6);
 }

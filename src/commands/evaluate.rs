@@ -184,7 +184,13 @@ pub(crate) fn write_page(
     sims: Option<&[crate::sim::SimSummary]>,
     out: &Path,
 ) -> anyhow::Result<()> {
-    let page = crate::export::html::index(inputs, outcomes, figures, sims);
+    let recordings: Vec<(String, usize, String)> = sims
+        .unwrap_or_default()
+        .iter()
+        .map(|m| (m.task.clone(), m.grasp, format!("{}.mcap", inputs.stem_of(&m.task, m.grasp))))
+        .filter(|(_, _, f)| out.join(f).is_file())
+        .collect();
+    let page = crate::export::html::index(inputs, outcomes, figures, sims, &recordings);
     write_bytes(&out.join("report").join("index.html"), page.as_bytes())?;
     Ok(())
 }

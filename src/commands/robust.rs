@@ -251,6 +251,7 @@ pub fn merge(paths: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
 fn finish(study: &Study, results: &[UnitResult], out: &Path, quiet: bool) -> anyhow::Result<()> {
     let dir = out.join("report");
     let mut all = Vec::new();
+    let mut figures = Vec::new();
     for (task, report) in study.inputs.tasks.iter().zip(reports(study, results)) {
         let stem = format!("robust_{}", task.name);
         write_bytes(&dir.join(format!("{stem}.json")), json::to_pretty(&report)?.as_bytes())?;
@@ -261,12 +262,15 @@ fn finish(study: &Study, results: &[UnitResult], out: &Path, quiet: bool) -> any
         )
         .map_err(|e| anyhow::anyhow!("drawing the robust figure: {e}"))?;
         write_figure(&dir, &format!("{stem}_p_best"), &fig)?;
+        let mut svgs = vec![(format!("{stem}_p_best"), fig.svg)];
         let fig = plots::metric_spread(
             &format!("{}: metrics over the samples (5-95 %, median; x: nominal)", task.name),
             &report,
         )
         .map_err(|e| anyhow::anyhow!("drawing the robust figure: {e}"))?;
         write_figure(&dir, &format!("{stem}_spread"), &fig)?;
+        svgs.push((format!("{stem}_spread"), fig.svg));
+        figures.push((task.name.clone(), svgs));
         all.push(report);
     }
     let claims = study
@@ -277,6 +281,9 @@ fn finish(study: &Study, results: &[UnitResult], out: &Path, quiet: bool) -> any
         write_bytes(&dir.join("robust_claims.json"), json::to_pretty(c)?.as_bytes())?;
         write_atomic(&dir.join("robust_claims.csv"), |w| csv::claims(w, c))?;
     }
+    let title = format!("postgrasp robust: {}", study.inputs.setup.scene.description);
+    let page = crate::export::html::robust_page(&title, &all, &figures, claims.as_ref());
+    write_bytes(&dir.join("index.html"), page.as_bytes())?;
     if !quiet {
         print!("{}", crate::export::markdown::robust_text(&all, claims.as_ref()));
         println!("wrote {}", dir.display());
