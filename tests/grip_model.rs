@@ -137,3 +137,27 @@ fn the_grip_model_under_a_lateral_acceleration_equals_the_grasp_matrix_solution(
         assert!((got - solved).abs() < 1e-8, "grip model {got} N vs grasp matrix {solved} N");
     }
 }
+
+/// The torsion radii against their closed forms: rapier's four-corner contact
+/// on an `a x b` patch resists torsion at the corners, half a diagonal from
+/// the centre (a 3-4-5 rectangle: 2.5); the uniform-pressure patch at the mean
+/// distance of its points from the centre, `I(a/2, b/2) / (ab/4)` with
+/// `I(p, q) = ∫₀^p ∫₀^q √(x² + y²) dy dx
+///          = (2pq·d + p³ ln((q + d)/p) + q³ ln((p + d)/q)) / 6`, d = √(p² + q²)
+/// (for a unit square (√2 + ln(1 + √2))/6 = 0.3826).
+#[test]
+fn torsion_radii_equal_their_closed_forms() {
+    use postgrasp::metrics::grip::{corner_radius, uniform_patch_radius};
+    assert!((corner_radius(3.0, 4.0) - 2.5).abs() < 1e-15);
+    assert!((corner_radius(0.03, 0.04) - 0.025).abs() < 1e-15);
+    let mean = |a: f64, b: f64| {
+        let (p, q) = (a / 2.0, b / 2.0);
+        let d = p.hypot(q);
+        (2.0 * p * q * d + p.powi(3) * ((q + d) / p).ln() + q.powi(3) * ((p + d) / q).ln()) / 6.0 / (p * q)
+    };
+    assert!((mean(1.0, 1.0) - (2f64.sqrt() + (1.0 + 2f64.sqrt()).ln()) / 6.0).abs() < 1e-15);
+    for (a, b) in [(1.0, 1.0), (0.02, 0.035), (0.05, 0.01), (3.0, 0.2)] {
+        let (got, want) = (uniform_patch_radius(a, b), mean(a, b));
+        assert!((got / want - 1.0).abs() < 1e-5, "{a} x {b}: {got} against {want}");
+    }
+}

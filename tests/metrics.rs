@@ -112,3 +112,66 @@ fn uniform_box_inertia_closed_form() {
         assert!((i[(k, k)] - want[k]).abs() < 1e-15);
     }
 }
+
+/// The documented edge cases of a²: 0 for `u = 0` and for a non-finite `u`;
+/// exactly 0 along a direction outside the range of a rank-5 Jacobian (its
+/// sixth singular value is rounding error: 0 at J x 1e-3 and x 1e3, 5e-17
+/// σ_max at x 1 and 2e-17 σ_max at x 1e6) at any scale of J, from
+/// QR (which falls back to the SVD) and from the SVD alone; and a full-rank J
+/// (x 1e3 and x 1e-3) against the explicit inverse, a² scaling with the square.
+#[test]
+fn a2_edge_cases_hold_at_any_scale() {
+    let q = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1);
+    let mut rot = Matrix6::zeros();
+    rot.fixed_view_mut::<3, 3>(0, 0).copy_from(q.matrix());
+    rot.fixed_view_mut::<3, 3>(3, 3).copy_from(&(nalgebra::Rotation3::from_euler_angles(-0.4, 0.2, 0.9)).into_inner());
+    // Rank 5: the sixth row of the unrotated J is zero, so the rotated sixth axis is out of reach.
+    let base = Matrix6xX::from_fn(7, |i, j| {
+        if i == 5 {
+            0.0
+        } else {
+            ((i * 7 + j) as f64 * 0.37).sin() + 0.1 * f64::from(u8::from(i == j))
+        }
+    });
+    let missing = rot * Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+    for scale in [1e-3, 1.0, 1e3, 1e6] {
+        let jac = rot * &base * scale;
+        assert_eq!(tov_a2(&jac, &missing), 0.0, "scale {scale}: QR path");
+        assert_eq!(tov_a2_svd(&jac, &missing), 0.0, "scale {scale}: SVD");
+        assert_eq!(tov_a2(&jac, &Vector6::zeros()), 0.0);
+        assert_eq!(tov_a2(&jac, &Vector6::repeat(f64::INFINITY)), 0.0);
+        assert_eq!(tov_a2(&jac, &Vector6::repeat(f64::NAN)), 0.0);
+    }
+    let full = Matrix6xX::from_fn(7, |i, j| ((i * 7 + j) as f64 * 0.37).sin() + 2.0 * f64::from(u8::from(i == j)));
+    let u = Vector6::new(0.3, -0.2, 0.5, 0.1, 0.7, -0.4).normalize();
+    for scale in [1e-3, 1.0, 1e3] {
+        let jac = &full * scale;
+        let inv = (&jac * jac.transpose()).try_inverse().unwrap();
+        let want = 1.0 / (u.transpose() * inv * u)[0];
+        let got = tov_a2(&jac, &u);
+        assert!((got / want - 1.0).abs() < 1e-10, "scale {scale}: {got} against {want}");
+        assert!((got / (scale * scale) / tov_a2(&full, &u) - 1.0).abs() < 1e-10);
+    }
+}
+
+/// A Jacobian whose rows are nearly the coordinate axes (each Householder step
+/// of the QR meets a column already almost reduced, where the reflection's
+/// sign must avoid cancellation): a² by QR equals `1 / (uᵀ (J Jᵀ)⁻¹ u)` with
+/// an explicit inverse (κ(J Jᵀ) ≈ 2 here, so the inverse is exact to ~1e-15)
+/// to 1e-12. (nalgebra's SVD is 1.2e-10 off at δ = 1e-9 on this J: the QR,
+/// not the SVD, is the accurate path.)
+#[test]
+fn a2_of_a_nearly_axis_aligned_jacobian() {
+    for delta in [1e-5, 1e-9, 1e-13] {
+        let jac = Matrix6xX::from_fn(7, |i, j| {
+            f64::from(u8::from(i == j)) * (1.0 + 0.1 * i as f64) + delta * ((i * 7 + j) as f64 * 0.91).cos()
+        });
+        let inv = (&jac * jac.transpose()).try_inverse().unwrap();
+        for u in [Vector6::new(1.0, 1.0, 1.0, 1.0, 1.0, 1.0), Vector6::new(0.2, -0.5, 0.1, 0.9, -0.3, 0.4)] {
+            let n = u.normalize();
+            let want = 1.0 / (n.transpose() * inv * n)[0];
+            let got = tov_a2(&jac, &u);
+            assert!((got / want - 1.0).abs() < 1e-12, "delta {delta}: QR {got} against {want}");
+        }
+    }
+}

@@ -221,6 +221,26 @@ fn ties_ideal_nadir_and_knee() {
     assert_eq!(ideal, [1.0, 1.0, 2.0]);
     assert_eq!(nadir, [2.0, 2.0, 3.0]);
     assert_eq!(knee(&points, &ranks), Some(4));
+    // The knee first of the front: found there, not taken as the last one seen.
+    let first: Vec<Point> = [4, 0, 2].iter().map(|&i| points[i].clone()).collect();
+    assert_eq!(knee(&first, &pareto_ranks(&first)), Some(0));
     assert_eq!(pareto_ranks(&[]), Vec::<usize>::new());
     assert_eq!(knee(&[], &[]), None);
+}
+
+/// Points on a flat part of the front's convex hull are supported: a weighted
+/// sum that ties them selects each (margin 0 up to the LP's rounding, which the
+/// tolerance must admit on the negative side only).
+#[test]
+fn points_on_a_flat_part_of_the_hull_are_supported() {
+    for scale in [1.0, 1e3] {
+        let front: Vec<Point> = (0..5).map(|k| vec![scale * k as f64, scale * (4 - k) as f64]).collect();
+        for i in 0..5 {
+            assert!(supported(&front, i), "scale {scale}, point {i}: margin {}", support_margin(&front, i));
+        }
+        // Lifted off the segment by 1e-6 of the scale, the middle point is no longer selectable.
+        let mut dented = front.clone();
+        dented[2][1] += 1e-6 * scale;
+        assert!(!supported(&dented, 2), "scale {scale}: margin {}", support_margin(&dented, 2));
+    }
 }

@@ -209,6 +209,11 @@ fn selection_on_hand_made_numbers() {
     let s = select(&[4, 2, 7], &[Some([1.0, 1.0, 1.0]), Some([1.0, 1.0, 1.0]), None]);
     assert_eq!((s.best_tov, s.best_tme, s.best_tem), (Some(2), Some(2), Some(2)));
     assert_eq!(s.normalised[2], None);
+    // A tie in every objective, the larger grasp number seen first: the smaller wins, maximised or minimised.
+    let s = select(&[7, 3], &[Some([1.0, 2.0, 3.0]), Some([1.0, 2.0, 3.0])]);
+    assert_eq!((s.best_tov, s.best_tme, s.best_tem), (Some(3), Some(3), Some(3)));
+    let s = select(&[3, 7], &[Some([1.0, 2.0, 3.0]), Some([1.0, 2.0, 3.0])]);
+    assert_eq!((s.best_tov, s.best_tme, s.best_tem), (Some(3), Some(3), Some(3)));
     let s = select(&[1], &[None]);
     assert_eq!(s.best_tov, None);
     assert!(s.verdict.contains("no grasp"));

@@ -147,3 +147,18 @@ fn the_documented_table_is_the_loaded_one() {
         "{err}"
     );
 }
+
+/// Every body region's scene name reads back as that region (and its limits);
+/// an unknown name is an error listing the names.
+#[test]
+fn body_region_names_parse() {
+    for r in &REGIONS {
+        let parsed: BodyRegion = r.name.parse().unwrap();
+        assert_eq!(parsed, r.region, "{}", r.name);
+        assert_eq!(parsed.limits().name, r.name);
+    }
+    assert_eq!("hand".parse::<BodyRegion>(), Ok(BodyRegion::Hand));
+    assert_eq!("chest".parse::<BodyRegion>(), Ok(BodyRegion::Chest));
+    let e = "elbow joint".parse::<BodyRegion>().unwrap_err();
+    assert!(e.contains("'elbow joint'") && e.contains("skull") && e.contains("hand"), "{e}");
+}
