@@ -187,6 +187,11 @@ fn round_trip(scene: &str, urdf: &str) {
                     let q = t.rotation.as_ref().unwrap();
                     assert!(((q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w) - 1.0).abs() < 1e-12, "unit quaternion");
                 }
+                let mut children = std::collections::HashSet::new();
+                assert!(
+                    tf.transforms.iter().all(|t| children.insert(t.child_frame_id.clone())),
+                    "a frame with two parents"
+                );
                 if tf_first.is_none() {
                     tf_first = Some(tf);
                 }
@@ -461,4 +466,54 @@ fn a_full_disk_is_reported_as_such() {
     let sink = FullDisk { data: std::io::Cursor::new(Vec::new()), room: whole };
     let sink = postgrasp::record::write_recording_to(sink, &inputs, &run).unwrap();
     assert_eq!(sink.data.into_inner(), std::fs::read(&path).unwrap(), "the same bytes as the file");
+}
+
+/// A base link inside the URDF tree (Baxter's `torso`, below the root `base`):
+/// `/tf` is still one tree rooted at `world`, each frame with one parent, the
+/// links above the base reached through inverted joints; the tool frame
+/// composed along it equals the chain's FK at the logged q.
+#[test]
+fn a_base_inside_the_tree_gives_one_tf_tree() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(repo("scenes/paper.toml")).unwrap();
+    let urdf = repo("urdf/baxter.urdf").display().to_string();
+    let text = text
+        .replace("base_frame = \"base\"", "base_frame = \"torso\"")
+        .replace("\"../urdf/baxter.urdf\"", &format!("{urdf:?}"));
+    assert!(text.contains("base_frame = \"torso\""));
+    let scene_path = dir.path().join("scene.toml");
+    std::fs::write(&scene_path, text).unwrap();
+    let (setup, _task, run, _analytic, path) = record_at(dir.path(), "torso.mcap", 1e-3, scene_path.to_str().unwrap());
+    assert_eq!(setup.chain.base_link, "torso");
+    let bytes = std::fs::read(&path).unwrap();
+    let m = mcap::MessageStream::new(&bytes).unwrap().map(Result::unwrap).find(|m| m.channel.topic == "/tf").unwrap();
+    let tf = foxglove::messages::FrameTransforms::decode(&m.data[..]).unwrap();
+    let mut parent: HashMap<&str, &foxglove::messages::FrameTransform> = HashMap::new();
+    for t in &tf.transforms {
+        assert!(parent.insert(t.child_frame_id.as_str(), t).is_none(), "{} has two parents", t.child_frame_id);
+    }
+    assert_eq!(parent["base"].parent_frame_id, "torso", "the URDF's root hangs below the base link");
+    let pose = |t: &foxglove::messages::FrameTransform| {
+        let (p, q) = (t.translation.as_ref().unwrap(), t.rotation.as_ref().unwrap());
+        nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::new(p.x, p.y, p.z),
+            nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z)),
+        )
+    };
+    // world_from_tool along the tree, against FK of the first logged step.
+    let mut f = setup.scene.tool_frame.as_str();
+    let mut x = nalgebra::Isometry3::identity();
+    for _ in 0..100 {
+        if f == "world" {
+            break;
+        }
+        let t = parent.get(f).unwrap_or_else(|| panic!("frame {f} has no parent"));
+        x = pose(t) * x;
+        f = t.parent_frame_id.as_str();
+    }
+    assert_eq!(f, "world");
+    let mut data = postgrasp::model::Data::new(&setup.chain);
+    let tool = setup.chain.frame_id(&setup.scene.tool_frame).unwrap();
+    let fk = postgrasp::kinematics::frame_placement(&setup.chain, &mut data, &run.log[0].q, tool);
+    assert!((x.translation.vector - fk.translation.vector).norm() < 1e-9, "{x:?} against {fk:?}");
 }

@@ -54,39 +54,28 @@ fn pose7(x: &crate::spatial::Pose) -> Vec<f64> {
 fn robot_model(tree: &RobotTree, chain: &Chain) -> serde_json::Value {
     let names = chain.joint_names();
     let Some(base) = tree.link_id(&chain.base_link) else { return serde_json::Value::Null };
+    let steps = tree.walk_from(base);
     let mut order = vec![base];
     let mut slot = vec![usize::MAX; tree.links.len()];
     slot[base] = 0;
     let mut from = vec![usize::MAX];
     let mut links = vec![json!({ "name": tree.links[base].name, "from": -1 })];
-    let mut i = 0;
-    while i < order.len() {
-        let l = order[i];
-        let mut next: Vec<(usize, usize, bool)> =
-            tree.child_joints(l).iter().map(|&j| (j, tree.joints[j].child, false)).collect();
-        if let Some(j) = tree.parent_joint(l) {
-            next.push((j, tree.joints[j].parent, true));
-        }
-        for (j, to, up) in next {
-            if slot[to] != usize::MAX {
-                continue;
-            }
-            slot[to] = order.len();
-            order.push(to);
-            from.push(i);
-            let jt = &tree.joints[j];
-            let kind = match jt.kind {
-                JointKind::Revolute | JointKind::Continuous => "r",
-                JointKind::Prismatic => "p",
-                JointKind::Fixed | JointKind::Floating | JointKind::Planar => "f",
-            };
-            let qi = names.iter().position(|n| *n == jt.name).map_or(-1, |k| k as i64);
-            let axis: Vec<f64> = jt.axis.iter().map(|v| r6(*v)).collect();
-            links.push(json!({
-                "name": tree.links[to].name, "from": i, "o": pose7(&jt.origin), "ax": axis, "k": kind, "qi": qi, "up": up,
-            }));
-        }
-        i += 1;
+    for st in &steps {
+        slot[st.to] = order.len();
+        order.push(st.to);
+        from.push(slot[st.from]);
+        let jt = &tree.joints[st.joint];
+        let kind = match jt.kind {
+            JointKind::Revolute | JointKind::Continuous => "r",
+            JointKind::Prismatic => "p",
+            JointKind::Fixed | JointKind::Floating | JointKind::Planar => "f",
+        };
+        let qi = names.iter().position(|n| *n == jt.name).map_or(-1, |k| k as i64);
+        let axis: Vec<f64> = jt.axis.iter().map(|v| r6(*v)).collect();
+        links.push(json!({
+            "name": tree.links[st.to].name, "from": slot[st.from], "o": pose7(&jt.origin), "ax": axis, "k": kind,
+            "qi": qi, "up": st.up,
+        }));
     }
     let grey = [0.69, 0.69, 0.72, 1.0];
     let mut shapes = Vec::new();

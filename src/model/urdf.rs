@@ -146,6 +146,21 @@ pub struct Link {
     pub line: u32,
 }
 
+/// One step of [`RobotTree::walk_from`]: `to` is placed from `from` through
+/// `joint`; `up`: `from` is the joint's child, so `from_T_to` is the inverse of
+/// the joint's `parent_from_child`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TreeStep {
+    /// The joint.
+    pub joint: usize,
+    /// The link already placed.
+    pub from: usize,
+    /// The link placed by this step.
+    pub to: usize,
+    /// Walked from child to parent.
+    pub up: bool,
+}
+
 /// A validated kinematic tree: one root, every link reachable from it through
 /// exactly one chain of joints.
 #[derive(Clone, Debug)]
@@ -247,6 +262,33 @@ impl RobotTree {
     #[must_use]
     pub fn child_joints(&self, link: usize) -> &[usize] {
         &self.child_joints[link]
+    }
+
+    /// Every link reached from `start` through the joints, breadth first, each
+    /// once: the tree re-rooted at `start` (for a base link that is not the
+    /// URDF's root, its ancestors are reached by walking up, the joint's
+    /// transform inverted). Parents come before children in the result.
+    #[must_use]
+    pub fn walk_from(&self, start: usize) -> Vec<TreeStep> {
+        let mut seen = vec![false; self.links.len()];
+        seen[start] = true;
+        let mut order = vec![start];
+        let mut steps = Vec::with_capacity(self.links.len().saturating_sub(1));
+        let mut i = 0;
+        while i < order.len() {
+            let l = order[i];
+            let down = self.child_joints[l].iter().map(|&j| (j, self.joints[j].child, false));
+            let up = self.parent_joint[l].map(|j| (j, self.joints[j].parent, true));
+            for (joint, to, up) in down.chain(up) {
+                if !seen[to] {
+                    seen[to] = true;
+                    order.push(to);
+                    steps.push(TreeStep { joint, from: l, to, up });
+                }
+            }
+            i += 1;
+        }
+        steps
     }
 
     /// `file:line` of a link or joint element, for messages.

@@ -8,8 +8,10 @@
 //!
 //! - `/robot_description` (`std_msgs/msg/String`, ros2msg + cdr): the URDF, once;
 //! - `/tf` (`foxglove.FrameTransforms`, 100 Hz): every URDF joint's
-//!   `parent_link -> child_link` at the logged q, plus `world -> base`,
-//!   `world -> object`, `world -> table`;
+//!   `parent_link -> child_link` at the logged q (re-rooted at the base link:
+//!   for a base that is not the URDF's root, the joints above it as
+//!   `child -> parent`, inverted), plus `world -> base`, `world -> object`,
+//!   `world -> table`: one tree rooted at `world`;
 //! - `/scene` (`foxglove.SceneUpdate`, 2 Hz): table and object cubes locked to
 //!   their frames, planned and actual tool paths as line strips (decimated);
 //! - `/robot_geometry` (`foxglove.SceneUpdate`, 2 Hz): the URDF's visual boxes,
@@ -661,10 +663,14 @@ fn log_tf(ch: &Channels, inputs: &RecordingInputs, names: &[&str], step: &crate:
         transform(t, "world", "object", &step.base_from_object),
         transform(t, "world", "table", &table_pose),
     ];
-    for j in &tree.joints {
+    // The tree re-rooted at the base link, so that every frame has one parent and
+    // reaches `world` for any base link (above it, the joints inverted).
+    for st in tree.link_id(&inputs.chain.base_link).map(|b| tree.walk_from(b)).unwrap_or_default() {
+        let j = &tree.joints[st.joint];
         let value = names.iter().position(|n| *n == j.name).map_or(0.0, |i| step.q[i]);
         let x = j.origin * joint_motion(j.kind, &j.axis, value);
-        transforms.push(transform(t, &tree.links[j.parent].name, &tree.links[j.child].name, &x));
+        let x = if st.up { x.inverse() } else { x };
+        transforms.push(transform(t, &tree.links[st.from].name, &tree.links[st.to].name, &x));
     }
     ch.tf.log_with_time(&FrameTransforms { transforms }, ns(t));
 }
