@@ -185,3 +185,35 @@ fn pareto_outputs_do_not_depend_on_threads() {
         assert_eq!(std::fs::read(outs[0].join(f)).unwrap(), std::fs::read(outs[1].join(f)).unwrap(), "{f}");
     }
 }
+
+/// A run is never `ok` in one command and rejected in another without a word:
+/// every paper grasp that `pareto` rejects at a torque limit is marked in
+/// `evaluate`'s table with pareto's own reason, and no other row is.
+#[test]
+fn evaluate_marks_the_runs_pareto_rejects_at_a_torque_limit() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = bin()
+        .args(["pareto", "--quiet", "--task", "tasks/task1.toml", "--out"])
+        .arg(dir.path().join("p"))
+        .output()
+        .unwrap();
+    assert!(p.status.success(), "{}", String::from_utf8_lossy(&p.stderr));
+    let e = bin().args(["evaluate", "--task", "tasks/task1.toml", "--out"]).arg(dir.path().join("e")).output().unwrap();
+    assert!(e.status.success(), "{}", String::from_utf8_lossy(&e.stderr));
+    let table = String::from_utf8(e.stdout).unwrap();
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("p/report/pareto_task1.json")).unwrap()).unwrap();
+    let mut marked = 0;
+    for c in report["candidates"].as_array().unwrap() {
+        let g = c["grasp"].as_u64().unwrap();
+        let row = table.lines().find(|l| l.split_whitespace().next() == Some(&g.to_string())).unwrap();
+        if c["status"] == "torque_limit" {
+            let reason = c["reason"].as_str().unwrap();
+            assert!(row.ends_with(&format!("ok, {reason}")), "grasp {g}: '{row}' lacks '{reason}'");
+            marked += 1;
+        } else {
+            assert!(!row.contains("torque_limit"), "grasp {g}: '{row}'");
+        }
+    }
+    assert_eq!(marked, 4, "the paper's task 1: grasps 1, 2, 9 and 10 exceed the shoulder's 50 N·m");
+}

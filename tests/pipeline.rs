@@ -200,6 +200,10 @@ fn selection_on_hand_made_numbers() {
     assert_eq!(s.normalised[0], Some([1.0, 1.0 / 3.0, 0.5]));
     assert_eq!(s.normalised[2], Some([0.25, 2.0 / 3.0, 0.75]));
     assert!(s.verdict.contains("grasp 1 is best in all three"));
+    // One feasible grasp is not "best in all three": nothing was compared.
+    let s = select(&[1, 2, 3], &[None, Some([2.0, 3.0, 4.0]), None]);
+    assert_eq!(s.best_tov, Some(2));
+    assert!(s.verdict.contains("only grasp") && !s.verdict.contains("best in all three"), "{}", s.verdict);
     // Paper task 2's pattern: effort and effective mass favour 1, TOV 6.
     let vals: Vec<_> = (1..=10).map(|g| Some([if g == 6 { 9.0 } else { 1.0 }, g as f64, g as f64])).collect();
     let s = select(&(1..=10).collect::<Vec<_>>(), &vals);
@@ -226,15 +230,33 @@ fn unreachable_task_is_ik_failed() {
     let text = "description = 'too far'\nsample_rate = 50.0\n[[segments]]\nname = 'reach_out'\ntranslation = [1.5, 0.0, 0.0]\nduration = 2.0\n";
     let task = Task::from_toml(text, "far", "far.toml").unwrap();
     let r = evaluate_run(&setup, &task, &setup.scene.grasps[0]).unwrap();
-    match &r.status {
+    let f = match &r.status {
         RunStatus::IkFailed(f) => {
             assert_eq!(f.phase, "reach_out");
             assert!(f.waypoint > 0 && f.position_error > 1e-6);
+            // Waypoint k of a 50 Hz task is at k / 50 s.
+            assert!((f.time - f.waypoint as f64 / 50.0).abs() < 1e-12, "{f:?}");
+            f.clone()
+        }
+        other => panic!("expected ik_failed, got {other:?}"),
+    };
+    assert!(r.status.describe().starts_with("ik_failed in reach_out at t = "), "{}", r.status.describe());
+    assert!(r.metrics.is_none());
+    // The simulation's references (1 kHz) fail in the same phase within one 50 Hz sample of it.
+    let sim = postgrasp::sim::simulate_run(&setup, &task, &setup.scene.grasps[0], &Default::default()).unwrap();
+    match &sim.summary.status {
+        postgrasp::sim::SimStatus::IkFailed(g) => {
+            assert_eq!(g.phase, f.phase);
+            assert!(
+                g.time <= f.time + 1e-9 && g.time > f.time - 1.0 / 50.0 - 1e-9,
+                "{} s against {} s",
+                g.time,
+                f.time
+            );
         }
         other => panic!("expected ik_failed, got {other:?}"),
     }
-    assert!(r.status.describe().starts_with("ik_failed in reach_out at waypoint"));
-    assert!(r.metrics.is_none());
+    assert!(!sim.summary.ran(), "a run whose references failed never ran");
 }
 
 /// Gravity off (as PyKDL ran) leaves kinematic metrics unchanged and lowers effort.

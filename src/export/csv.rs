@@ -213,9 +213,11 @@ pub fn sim_summary(w: &mut dyn Write, summaries: &[SimSummary], joints: &[&str])
             crate::export::markdown::sim_status_line(r),
             r.steps.to_string(),
         ];
-        row.extend([r.max_tracking_error, r.max_object_error, r.final_object_error].map(fmt_f64));
-        row.push(r.saturation_steps.to_string());
-        row.extend([r.replay_max, r.replay_rms].map(fmt_f64));
+        // A run that never ran has no values: empty cells, not 0.
+        let ran = |x: f64| if r.ran() { fmt_f64(x) } else { String::new() };
+        row.extend([r.max_tracking_error, r.max_object_error, r.final_object_error].map(ran));
+        row.push(if r.ran() { r.saturation_steps.to_string() } else { String::new() });
+        row.extend([r.replay_max, r.replay_rms].map(ran));
         row.push(r.grasp_model.name().to_string());
         row.extend([opt(r.max_slip_mm), opt(r.max_slip_deg)]);
         for v in [&r.rms_tau_diff, &r.max_tau_diff, &r.rel_rms_tau_diff] {

@@ -200,6 +200,7 @@ pub fn index(
             let f = |v: Option<f64>, d: usize| v.map_or_else(|| "–".to_string(), |x| format!("{x:.d$}"));
             let peak = m.map(|m| m.peak_torque_fraction.iter().copied().fold(0.0, f64::max));
             let label = r.status.label();
+            let mark = crate::export::markdown::torque_mark(inputs, task, r);
             let run_id = runs.len();
             let data = if runs.len() < MAX_REPLAYS {
                 replay(r)
@@ -233,9 +234,9 @@ pub fn index(
                 f(m.map(|m| m.h_tem), 5),
                 f(m.map(|m| m.min_limit_margin), 3),
                 f(peak, 3),
-                status_class(label),
-                esc(&r.status.describe()),
-                esc(&r.status.describe()),
+                if mark.is_some() { "warn" } else { status_class(label) },
+                esc(&mark.clone().map_or_else(|| r.status.describe(), |m| format!("{label}, {m}"))),
+                esc(&mark.as_ref().map_or_else(|| r.status.describe(), |_| format!("{label}, torque_limit"))),
                 if has_replay { format!("<button onclick=\"pick({run_id})\">replay</button>") } else { String::new() }
             );
         }
@@ -248,6 +249,17 @@ pub fn index(
         for m in sims {
             let rel = m.rel_rms_tau_diff.iter().copied().fold(0.0, f64::max);
             let label = m.status.label();
+            if !m.ran() {
+                let _ = write!(
+                    body,
+                    "<tr><td>{}</td><td>{}</td><td class=num colspan=6>not simulated</td><td class=\"{}\">{}</td></tr>",
+                    esc(&m.task),
+                    m.grasp,
+                    status_class(label),
+                    esc(&crate::export::markdown::sim_status_line(m))
+                );
+                continue;
+            }
             let _ = write!(
                 body,
                 "<tr><td>{}</td><td>{}</td><td class=num>{:.2e}</td><td class=num>{:.2e}</td><td class=num>{:.2e}</td><td class=num>{:.2e}</td><td class=num>{}</td><td class=num>{}</td><td class=\"{}\">{}</td></tr>",

@@ -51,6 +51,15 @@ fn label_suffix(grasp: usize, label: &str) -> String {
     }
 }
 
+/// Where the run's analytic torque first exceeds a joint's effort limit, in
+/// the words of `pareto`'s `torque_limit` rejection (`evaluate` keeps the run's
+/// status, so the tables mark it beside).
+#[must_use]
+pub fn torque_mark(inputs: &Inputs, task: &crate::planning::Task, r: &crate::pipeline::RunResult) -> Option<String> {
+    let tp = r.task_path.as_ref()?;
+    crate::pipeline::feasibility::task_torque_excess(&inputs.setup, task, tp).map(|x| x.describe())
+}
+
 /// The per-task tables printed to the terminal (and embedded in report.md).
 #[must_use]
 pub fn tables(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm) -> String {
@@ -84,7 +93,8 @@ pub fn tables(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm) -> String {
                         peak,
                         m.grip_margin.map_or("-".to_string(), |g| format!("{g:.2}")),
                         r.status.label(),
-                        label_suffix(r.grasp, &r.label)
+                        torque_mark(inputs, o.task, r).map_or(String::new(), |t| format!(", {t}"))
+                            + &label_suffix(r.grasp, &r.label)
                     );
                 }
                 _ => {
@@ -176,6 +186,18 @@ pub fn sim_comparison_table(summaries: &[SimSummary]) -> String {
         "task", "grasp", "track", "obj err", "placed", "max |Δτ|", "rel RMS Δτ", "sat", "replay"
     );
     for r in summaries {
+        if !r.ran() {
+            let empty: String = [10, 10, 10, 10, 11, 6, 10].iter().map(|w| format!(" {:>w$}", "-")).collect();
+            let _ = writeln!(
+                s,
+                "{:>6} {:>5}{empty}  {}{}",
+                r.task,
+                r.grasp,
+                sim_status_line(r),
+                label_suffix(r.grasp, &r.label)
+            );
+            continue;
+        }
         let max_dtau = r.max_tau_diff.iter().copied().fold(0.0, f64::max);
         let rel = r.rel_rms_tau_diff.iter().copied().fold(0.0, f64::max);
         let _ = writeln!(
@@ -203,7 +225,10 @@ pub fn sim_status_line(r: &SimSummary) -> String {
     match &r.status {
         SimStatus::Ok => "ok".into(),
         SimStatus::IkFailed(f) => {
-            format!("ik_failed in {} at waypoint {} ({:.2e} m)", f.phase, f.waypoint, f.position_error)
+            format!(
+                "ik_failed in {} at t = {:.3} s (waypoint {}, {:.2e} m)",
+                f.phase, f.time, f.waypoint, f.position_error
+            )
         }
         SimStatus::Saturated { steps, first_time, joint } => {
             format!("saturated: {steps} steps, first {joint} at t = {first_time:.3} s")

@@ -171,7 +171,11 @@ pub fn select(grasp_numbers: &[usize], values: &[Option<Objectives>]) -> Selecti
     };
     let (best_tov, best_tme, best_tem) = (best(0, true), best(1, false), best(2, false));
     let conflict = !(best_tov == best_tme && best_tme == best_tem);
+    let evaluated = values.iter().filter(|v| v.is_some()).count();
     let verdict = match (best_tov, best_tme, best_tem) {
+        (Some(a), Some(_), Some(_)) if evaluated == 1 => {
+            format!("grasp {a} is the only grasp that could be evaluated: nothing to compare")
+        }
         (Some(a), Some(_), Some(_)) if !conflict => {
             format!("grasp {a} is best in all three objectives (largest TOV, least effort, least effective mass): no conflict")
         }

@@ -57,6 +57,7 @@ impl Setup {
             return Err(PlanFailure::Ik(IkFailure {
                 phase: "pregrasp".into(),
                 waypoint: 0,
+                time: 0.0,
                 position_error: pre.position_error,
                 orientation_error: pre.orientation_error,
                 reason: format!(
@@ -68,8 +69,8 @@ impl Setup {
         let line = self.descent(grasp);
         let times = line.times(rate);
         let problem = PathProblem { frame: self.frame, path: &line, times: &times, q0: &pre.q, q_rest: &self.q_start };
-        let descent =
-            follow_path(&self.chain, &mut data, &problem, flow).map_err(|f| PlanFailure::on_path("descend", f))?;
+        let descent = follow_path(&self.chain, &mut data, &problem, flow)
+            .map_err(|f| PlanFailure::on_path("descend", f, &times))?;
         Ok(Approach { q_pregrasp: pre.q, descent })
     }
 }

@@ -253,11 +253,8 @@ pub fn check_run(
             descent_tool.push(placement_after_fk(chain, &data, setup.frame));
         }
     }
-    for k in 0..tp.trajectory.len() {
-        let tau = tp.tau(k);
-        if let Some(i) = effort(tau) {
-            return Some(torque(bodies, &phase(k), k, i, tau[i]));
-        }
+    if let Some(r) = task_torque_excess(setup, task, tp) {
+        return Some(r);
     }
     for (k, x) in descent_tool.iter().enumerate() {
         if let Some((part, depth)) = geometry.table_hit(&geometry.open, x) {
@@ -272,6 +269,20 @@ pub fn check_run(
         }
     }
     None
+}
+
+/// The first waypoint of the task (after the grasp) where the analytic torque
+/// of a joint exceeds its URDF effort limit, as `pareto` rejects it: the
+/// `torque_limit` mark of `evaluate`'s reports, which keep the run's status.
+#[must_use]
+pub fn task_torque_excess(setup: &Setup, task: &Task, tp: &crate::pipeline::run::TaskPath) -> Option<Rejection> {
+    let chain = &setup.chain;
+    (0..tp.trajectory.len()).find_map(|k| {
+        let tau = tp.tau(k);
+        chain
+            .first_violation(LimitKind::Effort, tau)
+            .map(|i| torque(&chain.bodies, task.phase_name(tp.segment[k]), k, i, tau[i]))
+    })
 }
 
 fn vel(bodies: &[Body], phase: &str, k: usize, i: usize, value: f64) -> Rejection {

@@ -195,7 +195,7 @@ pub fn evaluate_run_with(setup: &Setup, task: &Task, grasp: &Grasp, detail: Deta
         Ok(t) => t,
         Err(f) => {
             let phase = task.phase_name(wps[f.waypoint].segment);
-            result.status = PlanFailure::on_path(phase, f).into();
+            result.status = PlanFailure::on_path(phase, f, &times).into();
             return Ok(result);
         }
     };

@@ -12,6 +12,11 @@ pub struct IkFailure {
     pub phase: String,
     /// Waypoint (or control step) of that phase that did not converge.
     pub waypoint: usize,
+    /// Its time (s) from the start of the task, or of the descent or retreat
+    /// for those phases: the same moment in `evaluate` (waypoints at the task's
+    /// sample rate) and in the simulation (control steps), up to one sample.
+    #[serde(default)]
+    pub time: f64,
     /// Remaining position error (m); NaN where none was computed.
     pub position_error: f64,
     /// Remaining orientation error (rad); NaN where none was computed.
@@ -23,10 +28,11 @@ pub struct IkFailure {
 impl IkFailure {
     /// A path solve that stopped in `phase`.
     #[must_use]
-    pub fn on_path(phase: &str, f: PathFailure) -> IkFailure {
+    pub fn on_path(phase: &str, f: PathFailure, times: &[f64]) -> IkFailure {
         IkFailure {
             phase: phase.to_string(),
             waypoint: f.waypoint,
+            time: times.get(f.waypoint).copied().unwrap_or(f64::NAN),
             position_error: f.position_error,
             orientation_error: f.orientation_error,
             reason: f.reason,
@@ -37,8 +43,8 @@ impl IkFailure {
     #[must_use]
     pub fn describe(&self) -> String {
         format!(
-            "ik_failed in {} at waypoint {}: {} (residual {:.3e} m, {:.3e} rad)",
-            self.phase, self.waypoint, self.reason, self.position_error, self.orientation_error
+            "ik_failed in {} at t = {:.3} s (waypoint {}): {} (residual {:.3e} m, {:.3e} rad)",
+            self.phase, self.time, self.waypoint, self.reason, self.position_error, self.orientation_error
         )
     }
 }
@@ -53,13 +59,13 @@ pub enum PlanFailure {
 }
 
 impl PlanFailure {
-    /// A path solve that stopped in `phase`, failed or interrupted.
+    /// A path solve over `times` that stopped in `phase`, failed or interrupted.
     #[must_use]
-    pub fn on_path(phase: &str, f: PathFailure) -> PlanFailure {
+    pub fn on_path(phase: &str, f: PathFailure, times: &[f64]) -> PlanFailure {
         if f.interrupted {
             PlanFailure::Interrupted
         } else {
-            PlanFailure::Ik(IkFailure::on_path(phase, f))
+            PlanFailure::Ik(IkFailure::on_path(phase, f, times))
         }
     }
 }

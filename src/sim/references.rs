@@ -99,7 +99,7 @@ pub fn references(setup: &Setup, task: &Task, grasp: &Grasp, dt: f64) -> Result<
     let times = sample_times(task.duration(), rate);
     let problem = PathProblem { frame: setup.frame, path: &path, times: &times, q0: q_grasp, q_rest: &setup.q_start };
     let tt = follow_path(chain, &mut data, &problem, opts)
-        .map_err(|f| PlanFailure::on_path(task.phase_name(path.at(times[f.waypoint]).segment), f))?;
+        .map_err(|f| PlanFailure::on_path(task.phase_name(path.at(times[f.waypoint]).segment), f, &times))?;
     for (k, &t) in times.iter().enumerate().take(times.len() - 1) {
         steps.push(Reference {
             phase: 3 + path.at(t).segment,
@@ -119,7 +119,7 @@ pub fn references(setup: &Setup, task: &Task, grasp: &Grasp, dt: f64) -> Result<
     let times = sample_times(retreat.duration, rate);
     let problem =
         PathProblem { frame: setup.frame, path: &retreat, times: &times, q0: &q_place, q_rest: &setup.q_start };
-    let r = follow_path(chain, &mut data, &problem, opts).map_err(|f| PlanFailure::on_path("retreat", f))?;
+    let r = follow_path(chain, &mut data, &problem, opts).map_err(|f| PlanFailure::on_path("retreat", f, &times))?;
     push_trajectory(&mut steps, retreat_phase, &r, true);
     Ok(References { phases, steps, grasp_start, task_start, release_start })
 }

@@ -197,6 +197,15 @@ pub struct SimSummary {
     pub max_slip_deg: Option<f64>,
 }
 
+impl SimSummary {
+    /// Whether the simulation ran at all (an `ik_failed` run, or one interrupted
+    /// before it started, has no values: the reports leave them empty, not 0).
+    #[must_use]
+    pub fn ran(&self) -> bool {
+        self.steps > 0
+    }
+}
+
 /// A simulated run: its summary, phase names and per-step log.
 pub struct SimResult {
     /// The comparison with the analytic core.
