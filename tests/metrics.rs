@@ -141,6 +141,11 @@ fn a2_edge_cases_hold_at_any_scale() {
         assert_eq!(tov_a2(&jac, &Vector6::zeros()), 0.0);
         assert_eq!(tov_a2(&jac, &Vector6::repeat(f64::INFINITY)), 0.0);
         assert_eq!(tov_a2(&jac, &Vector6::repeat(f64::NAN)), 0.0);
+        // The effective mass's documented 0 for u = 0 (and a non-finite u), not ∞ or NaN.
+        let lambda_inv = &jac * jac.transpose();
+        for u in [Vector6::zeros(), Vector6::repeat(f64::INFINITY), Vector6::repeat(f64::NAN)] {
+            assert_eq!(effective_mass(&lambda_inv, &u), 0.0, "{u:?}");
+        }
     }
     let full = Matrix6xX::from_fn(7, |i, j| ((i * 7 + j) as f64 * 0.37).sin() + 2.0 * f64::from(u8::from(i == j)));
     let u = Vector6::new(0.3, -0.2, 0.5, 0.1, 0.7, -0.4).normalize();

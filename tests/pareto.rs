@@ -244,3 +244,30 @@ fn points_on_a_flat_part_of_the_hull_are_supported() {
         assert!(!supported(&dented, 2), "scale {scale}: margin {}", support_margin(&dented, 2));
     }
 }
+
+/// The knee scales each objective to its ideal-nadir range before measuring:
+/// on the front (0, 100), (0.5, 20), (1, 0) the scaled distances to the ideal
+/// are 1, 0.29 and 1, so the middle point is the knee (unscaled, or scaled the
+/// wrong way, the last point would be).
+#[test]
+fn the_knee_scales_objectives_to_their_ranges() {
+    let points: Vec<Point> = vec![vec![0.0, 100.0], vec![0.5, 20.0], vec![1.0, 0.0]];
+    assert_eq!(knee(&points, &pareto_ranks(&points)), Some(1));
+}
+
+/// `--objectives` names at least two objectives, each once; `--weights` one
+/// non-negative weight per objective, not all zero.
+#[test]
+fn objective_lists_and_weights_are_checked() {
+    use postgrasp::metrics::selection::{check_weights, Objective};
+    assert_eq!(Objective::parse_list("tov,tme"), Ok(vec![Objective::Tov, Objective::Tme]));
+    assert!(Objective::parse_list("tov").unwrap_err().contains("at least two"));
+    assert!(Objective::parse_list("tov,tov").unwrap_err().contains("twice"));
+    let three = [Objective::Tov, Objective::Tme, Objective::Tem];
+    assert_eq!(check_weights(&three, None), Ok(vec![1.0; 3]));
+    assert_eq!(check_weights(&three, Some(&[0.0, 2.0, 1.0])), Ok(vec![0.0, 2.0, 1.0]));
+    for bad in [[-1.0, 1.0, 1.0], [0.0, 0.0, 0.0], [f64::NAN, 1.0, 1.0], [f64::INFINITY, 1.0, 1.0]] {
+        assert!(check_weights(&three, Some(&bad)).is_err(), "{bad:?}");
+    }
+    assert!(check_weights(&three, Some(&[1.0, 1.0])).is_err());
+}

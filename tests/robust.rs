@@ -448,3 +448,14 @@ fn the_paper_matched_scene_agrees_with_seven_claims() {
         .count();
     assert_eq!(holds, 2);
 }
+
+/// The sample standard deviation by two passes stays accurate where
+/// `Σ(x − mean)(x + mean)` (equal in exact arithmetic) loses everything to the
+/// rounding of the mean: 1e8 + {0.3, 0.7, 0.8, 1.9} against Python's
+/// `statistics.stdev` (exact rational arithmetic), 0.6849574231907045.
+#[test]
+fn the_standard_deviation_survives_a_large_mean() {
+    let (mean, std) = mean_std(&[1e8 + 0.3, 1e8 + 0.7, 1e8 + 0.8, 1e8 + 1.9]);
+    assert!((mean - 100_000_000.925).abs() < 1e-7, "{mean}");
+    assert!((std / 0.684_957_423_190_704_5 - 1.0).abs() < 1e-12, "{std}");
+}
