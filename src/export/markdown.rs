@@ -56,8 +56,7 @@ fn label_suffix(grasp: usize, label: &str) -> String {
 /// status, so the tables mark it beside).
 #[must_use]
 pub fn torque_mark(inputs: &Inputs, task: &crate::planning::Task, r: &crate::pipeline::RunResult) -> Option<String> {
-    let tp = r.task_path.as_ref()?;
-    crate::pipeline::feasibility::task_torque_excess(&inputs.setup, task, tp).map(|x| x.describe())
+    crate::pipeline::feasibility::torque_excess(&inputs.setup, task, r).map(|x| x.describe())
 }
 
 /// The per-task tables printed to the terminal (and embedded in report.md).

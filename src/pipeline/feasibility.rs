@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::dynamics::rnea;
 use crate::engine::contact::{penetration, BoxShape};
-use crate::kinematics::fk::placement_after_fk;
+use crate::kinematics::frame_placement;
 use crate::model::{Body, Data, LimitKind};
 use crate::pipeline::run::{evaluate_run_with, Detail, RunMetrics, RunResult};
 use crate::pipeline::setup::Setup;
@@ -223,10 +223,8 @@ pub fn check_run(
     let chain = &setup.chain;
     let bodies = &chain.bodies;
     let velocity = |v: &[f64]| chain.first_violation(LimitKind::Velocity, v);
-    let effort = |tau: &[f64]| chain.first_violation(LimitKind::Effort, tau);
     let phase = |k: usize| task.phase_name(tp.segment[k]).to_string();
     let descent = result.descent.as_ref();
-    let descent_len = descent.map_or(0, crate::kinematics::ik::JointTrajectory::len);
     // Velocities, then torques, then the table; each along the descent (empty gripper), then the task.
     if let Some(d) = descent {
         for k in 0..d.len() {
@@ -241,24 +239,16 @@ pub fn check_run(
             return Some(vel(bodies, &phase(k), k, i, v[i]));
         }
     }
-    // One kinematics pass over the descent: RNEA's FK also gives the tool poses for the table check.
-    let mut data = Data::new(chain);
-    let mut descent_tool = Vec::with_capacity(descent_len);
-    if let Some(d) = descent {
-        for k in 0..d.len() {
-            let tau = rnea(chain, &mut data, d.q(k), d.v(k), d.a(k));
-            if let Some(i) = effort(tau.as_slice()) {
-                return Some(torque(bodies, "descend", k, i, tau[i]));
-            }
-            descent_tool.push(placement_after_fk(chain, &data, setup.frame));
-        }
-    }
-    if let Some(r) = task_torque_excess(setup, task, tp) {
+    if let Some(r) = torque_excess(setup, task, result) {
         return Some(r);
     }
-    for (k, x) in descent_tool.iter().enumerate() {
-        if let Some((part, depth)) = geometry.table_hit(&geometry.open, x) {
-            return Some(Rejection::Table { phase: "descend".into(), waypoint: k, part, depth });
+    if let Some(d) = descent {
+        let mut data = Data::new(chain);
+        for k in 0..d.len() {
+            let x = frame_placement(chain, &mut data, d.q(k), setup.frame);
+            if let Some((part, depth)) = geometry.table_hit(&geometry.open, &x) {
+                return Some(Rejection::Table { phase: "descend".into(), waypoint: k, part, depth });
+            }
         }
     }
     let width = grasp.closing_width(&setup.scene.object.size).unwrap_or(setup.scene.gripper.min_opening);
@@ -271,17 +261,30 @@ pub fn check_run(
     None
 }
 
-/// The first waypoint of the task (after the grasp) where the analytic torque
-/// of a joint exceeds its URDF effort limit, as `pareto` rejects it: the
-/// `torque_limit` mark of `evaluate`'s reports, which keep the run's status.
+/// The first waypoint where the analytic torque of a joint exceeds its URDF
+/// effort limit, along the descent (empty gripper, RNEA), then the task (the
+/// run's torques with the object): `pareto`'s `torque_limit` rejection, and
+/// the mark beside `evaluate`'s status (which keeps the run `ok`). `None` also
+/// for a run without a task path.
 #[must_use]
-pub fn task_torque_excess(setup: &Setup, task: &Task, tp: &crate::pipeline::run::TaskPath) -> Option<Rejection> {
+pub fn torque_excess(setup: &Setup, task: &Task, result: &RunResult) -> Option<Rejection> {
     let chain = &setup.chain;
+    let bodies = &chain.bodies;
+    let tp = result.task_path.as_ref()?;
+    if let Some(d) = &result.descent {
+        let mut data = Data::new(chain);
+        for k in 0..d.len() {
+            let tau = rnea(chain, &mut data, d.q(k), d.v(k), d.a(k));
+            if let Some(i) = chain.first_violation(LimitKind::Effort, tau.as_slice()) {
+                return Some(torque(bodies, "descend", k, i, tau[i]));
+            }
+        }
+    }
     (0..tp.trajectory.len()).find_map(|k| {
         let tau = tp.tau(k);
         chain
             .first_violation(LimitKind::Effort, tau)
-            .map(|i| torque(&chain.bodies, task.phase_name(tp.segment[k]), k, i, tau[i]))
+            .map(|i| torque(bodies, task.phase_name(tp.segment[k]), k, i, tau[i]))
     })
 }
 

@@ -48,7 +48,7 @@ use foxglove::{Context, McapWriteOptions, PartialMetadata, Schema};
 
 use crate::model::chain::joint_motion;
 use crate::model::urdf::Geometry;
-use crate::model::{quaternion_w_positive, Chain, RobotTree};
+use crate::model::{quaternion_w_positive, Chain, RobotTree, TreeStep};
 use crate::pipeline::RunResult;
 use crate::planning::Task;
 use crate::sim::SimResult;
@@ -489,6 +489,15 @@ fn write_steps(ch: &Channels, inputs: &RecordingInputs, run: &SimResult) {
     };
     let chain = inputs.chain;
     let names = chain.joint_names();
+    // The tree re-rooted at the base link, once: each step with its joint's index in q (None: held at 0).
+    let tree = inputs.tree;
+    let tf_steps: Vec<(TreeStep, Option<usize>)> = tree
+        .link_id(&chain.base_link)
+        .map(|b| tree.walk_from(b))
+        .unwrap_or_default()
+        .into_iter()
+        .map(|st| (st, names.iter().position(|n| *n == tree.joints[st.joint].name)))
+        .collect();
     let planned: Vec<nalgebra::Vector3<f64>> = inputs
         .analytic
         .map(|a| a.waypoints.iter().map(|w| w.base_from_grasp.translation.vector).collect())
@@ -521,7 +530,7 @@ fn write_steps(ch: &Channels, inputs: &RecordingInputs, run: &SimResult) {
             log_joints(ch, &names, step);
         }
         if k % rates.tf == 0 {
-            log_tf(ch, inputs, &names, step);
+            log_tf(ch, inputs, &tf_steps, step);
         }
         if k % rates.path == 0 {
             if let Some(f) = tool {
@@ -653,7 +662,10 @@ fn log_joints(ch: &Channels, names: &[&str], step: &crate::sim::StepLog) {
     ch.tracking.log_with_time(&TrackingError { error, max_abs }, ns(t));
 }
 
-fn log_tf(ch: &Channels, inputs: &RecordingInputs, names: &[&str], step: &crate::sim::StepLog) {
+/// `/tf` at `step`: `world` to the base, object and table, then `steps` (the
+/// tree re-rooted at the base link, so that every frame has one parent and
+/// reaches `world` for any base link; above it, the joints inverted).
+fn log_tf(ch: &Channels, inputs: &RecordingInputs, steps: &[(TreeStep, Option<usize>)], step: &crate::sim::StepLog) {
     let t = step.t;
     let tree = inputs.tree;
     let table_pose =
@@ -663,12 +675,9 @@ fn log_tf(ch: &Channels, inputs: &RecordingInputs, names: &[&str], step: &crate:
         transform(t, "world", "object", &step.base_from_object),
         transform(t, "world", "table", &table_pose),
     ];
-    // The tree re-rooted at the base link, so that every frame has one parent and
-    // reaches `world` for any base link (above it, the joints inverted).
-    for st in tree.link_id(&inputs.chain.base_link).map(|b| tree.walk_from(b)).unwrap_or_default() {
+    for (st, qi) in steps {
         let j = &tree.joints[st.joint];
-        let value = names.iter().position(|n| *n == j.name).map_or(0.0, |i| step.q[i]);
-        let x = j.origin * joint_motion(j.kind, &j.axis, value);
+        let x = j.origin * joint_motion(j.kind, &j.axis, qi.map_or(0.0, |i| step.q[i]));
         let x = if st.up { x.inverse() } else { x };
         transforms.push(transform(t, &tree.links[st.from].name, &tree.links[st.to].name, &x));
     }
