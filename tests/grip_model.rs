@@ -161,3 +161,67 @@ fn torsion_radii_equal_their_closed_forms() {
         assert!((got / want - 1.0).abs() < 1e-5, "{a} x {b}: {got} against {want}");
     }
 }
+
+/// The wrench of a spinning, tilted object against Newton's second law summed
+/// over point masses: eight masses at the corners of a box (its inertia is
+/// theirs, `Σ mᵢ (|rᵢ|² 1 − rᵢ rᵢᵀ)`), each accelerating as a point of the rigid
+/// body, `aᵢ = a + α × rᵢ + ω × (ω × rᵢ)`; the force and moment about the
+/// patches' midpoint are `Σ mᵢ (aᵢ − g)` and `Σ (pᵢ − c) × mᵢ (aᵢ − g)`. No
+/// `I α + ω × I ω`, no `R I Rᵀ`, no moment transfer: a wrong gyroscopic term,
+/// a wrong rotation of the inertia or a wrong sign in the transfer misses here.
+#[test]
+fn the_wrench_on_a_spinning_tilted_object_equals_the_sum_over_its_point_masses() {
+    use nalgebra::{Point3, Rotation3};
+    let half = Vector3::new(0.25, 0.075, 0.1);
+    let m_i = 0.05;
+    let corners: Vec<Vector3<f64>> = (0..8)
+        .map(|k| {
+            let s = |b: usize| if k & b == 0 { -1.0 } else { 1.0 };
+            Vector3::new(s(1) * half.x, s(2) * half.y, s(4) * half.z)
+        })
+        .collect();
+    let inertia_body = corners
+        .iter()
+        .fold(Matrix3::zeros(), |acc, r| acc + (Matrix3::identity() * r.norm_squared() - r * r.transpose()) * m_i);
+    let mass = m_i * corners.len() as f64;
+    let gravity = Vector3::new(0.0, 0.0, -9.81);
+    let rotation = Rotation3::from_euler_angles(0.4, -0.7, 1.1);
+    let base_from_object = Pose::from_parts(nalgebra::Translation3::new(0.6, 0.2, 0.3), rotation);
+    let object_from_grasp = Pose::from_parts(
+        nalgebra::Translation3::new(0.1, 0.0, 0.1),
+        Rotation3::from_euler_angles(std::f64::consts::PI, 0.0, 0.3),
+    );
+    let c = contact();
+    let model = GripModel { contact: c, mass, inertia_com: inertia_body, object_from_grasp, gravity, available: 20.0 };
+    let motion = ObjectMotion {
+        acceleration: Vector3::new(0.8, -0.5, 1.2),
+        angular_velocity: Vector3::new(1.5, -2.0, 2.5),
+        angular_acceleration: Vector3::new(-3.0, 4.0, 2.0),
+    };
+    let base_from_grasp = base_from_object * object_from_grasp;
+    let centre = base_from_grasp * Point3::from(c.centre);
+    let (mut f_sum, mut n_sum) = (Vector3::zeros(), Vector3::zeros());
+    for body in &corners {
+        let r = rotation * body;
+        let (w, al) = (motion.angular_velocity, motion.angular_acceleration);
+        let a = motion.acceleration + al.cross(&r) + w.cross(&w.cross(&r));
+        let force = (a - gravity) * m_i;
+        let p = base_from_object.translation.vector + r;
+        f_sum += force;
+        n_sum += (p - centre.coords).cross(&force);
+    }
+    let to_grasp = base_from_grasp.rotation.inverse();
+    let (f_want, n_want) = (to_grasp * f_sum, to_grasp * n_sum);
+    let inertia_base = rotation.matrix() * inertia_body * rotation.matrix().transpose();
+    let (f, n) =
+        required_wrench(mass, &inertia_base, &gravity, &motion, &base_from_object, &base_from_grasp, &c.centre);
+    assert!((f - f_want).norm() < 1e-12 * f_want.norm(), "force {f:?} vs point masses {f_want:?}");
+    assert!((n - n_want).norm() < 1e-12 * n_want.norm(), "moment {n:?} vs point masses {n_want:?}");
+    // The gyroscopic term and the transfer both matter in this case.
+    let gyro = motion.angular_velocity.cross(&(inertia_base * motion.angular_velocity));
+    assert!(gyro.norm() > 0.05 * n_want.norm(), "ω × Iω is {gyro:?} of {n_want:?}");
+    // Through the model: the squeeze from the inertia in object axes, rotated by the model.
+    let got = model.required(&base_from_object, &motion);
+    let want = required_squeeze(&c, &f_want, &n_want);
+    assert!((got - want).abs() < 1e-9 * want, "grip model {got} N vs point masses {want} N");
+}
