@@ -94,6 +94,7 @@ pub fn run(opts: &DynamicsOptions) -> anyhow::Result<usize> {
     let mut chain = Chain::new(&tree, &base, &tip, &ChainOptions::default())?
         .with_gravity(gravity_if(opts.gravity))
         .with_joint_damping(opts.damping);
+    chain.print_warnings();
     chain.frame_id(&frame_name)?;
     if let Some(p) = &opts.payload {
         let frame_from_com = Pose::from_parts(Translation3::from(Vector3::from(p.xyz)), rotation_from_rpy(p.rpy));

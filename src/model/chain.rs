@@ -150,6 +150,10 @@ pub struct Chain {
     pub tip_frame: String,
     /// Where the model came from, for messages.
     pub source: String,
+    /// Links of the tree with an inconsistent inertia that no moving body
+    /// carries (off the arm, or fixed to the base), each named with its file,
+    /// line and fault: their inertia is not used.
+    pub warnings: Vec<String>,
 }
 
 /// The motion of a joint of `kind` about/along `axis` by `value` (rad or m).
@@ -188,7 +192,21 @@ impl Chain {
         }
         let mut frames = Vec::with_capacity(tree.links.len());
         let mut frame_index = HashMap::with_capacity(tree.links.len());
+        let (mut faults, mut warnings) = (Vec::new(), Vec::new());
+        let mut faulty = vec![false; bodies.len()];
         for (l, link) in tree.links.iter().enumerate() {
+            if let Some(fault) = &link.inertia_fault {
+                let named = format!("{}: link '{}': {fault}", tree.at(link.line), link.name);
+                match owner[l] {
+                    Some(k) => {
+                        faulty[k] = true;
+                        faults.push(format!("{named} (moved by joint '{}')", bodies[k].joint_name));
+                    }
+                    None => {
+                        warnings.push(format!("{named}; it is fixed to the base '{base}', its inertia is not used"))
+                    }
+                }
+            }
             if let Some(k) = owner[l] {
                 bodies[k].inertia += link.inertia.to_parent(&placement[l]);
                 bodies[k].links.push(link.name.clone());
@@ -196,7 +214,7 @@ impl Chain {
             frame_index.insert(link.name.clone(), frames.len());
             frames.push(Frame { name: link.name.clone(), body: owner[l], body_from_frame: placement[l] });
         }
-        cut.check_bodies(&bodies)?;
+        cut.check_bodies(&bodies, &faulty, faults)?;
         Ok(Chain {
             bodies,
             frames,
@@ -206,7 +224,15 @@ impl Chain {
             base_link: base.to_string(),
             tip_frame: tip.to_string(),
             source: tree.source.clone(),
+            warnings,
         })
+    }
+
+    /// Print [`Chain::warnings`] to stderr, one line each.
+    pub fn print_warnings(&self) {
+        for w in &self.warnings {
+            eprintln!("postgrasp: warning: {w}");
+        }
     }
 
     /// Number of coordinates (= bodies).
@@ -521,23 +547,37 @@ impl Cut<'_> {
 
     /// Every moving body must have a positive-definite spatial inertia: then kinetic energy
     /// vanishes only for v = 0, so M(q) is positive definite at every q (crba, op_space rely on it).
-    fn check_bodies(&self, bodies: &[Body]) -> Result<()> {
-        for b in bodies {
+    /// Every fault is reported at once (`faults`: the inconsistent links the bodies carry, the
+    /// `faulty` bodies not checked again), at most [`MAX_CHAIN_FAULTS`] of them named.
+    fn check_bodies(&self, bodies: &[Body], faulty: &[bool], mut faults: Vec<String>) -> Result<()> {
+        for (b, _) in bodies.iter().zip(faulty).filter(|(_, &f)| !f) {
             if b.inertia.mass <= 0.0
                 || check_inertia(&b.inertia.inertia_com()).is_err()
                 || b.inertia.inertia_com().iter().all(|&x| x == 0.0)
             {
-                return Err(self.err(format!(
+                faults.push(format!(
                     "the body moved by joint '{}' (links {}) has mass {:e} and no positive-definite inertia: the mass matrix would be singular",
                     b.joint_name,
                     b.links.join(", "),
                     b.inertia.mass
-                )));
+                ));
             }
         }
-        Ok(())
+        match faults.len() {
+            0 => Ok(()),
+            1 => Err(self.err(faults.remove(0))),
+            n => {
+                let more = n.saturating_sub(MAX_CHAIN_FAULTS);
+                faults.truncate(MAX_CHAIN_FAULTS);
+                let tail = if more > 0 { format!("; and {more} more") } else { String::new() };
+                Err(self.err(format!("{n} faults on the arm: {}{tail}", faults.join("; "))))
+            }
+        }
     }
 }
+
+/// How many faults of a chain one error names ([`Chain::new`]).
+pub const MAX_CHAIN_FAULTS: usize = 20;
 
 /// Which limit [`Chain::first_violation`] checks.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -7,7 +7,8 @@
 //! that both read the makers' URDFs alike). Every complaint names the file and
 //! line: exactly one root, every parent and child link exists, no link has two
 //! parents, no cycles, masses non-negative and finite (0 with zero inertia: a
-//! massless frame), inertias physically consistent, axes non-zero, limits
+//! massless frame), inertias physically consistent (an inconsistent one is
+//! kept with its fault: a chain refuses it on the arm, warns of it elsewhere), axes non-zero, limits
 //! ordered, numbers where numbers belong, no NaN or infinity anywhere.
 //!
 //! Read as the URDF specification (urdfdom) says: `<origin>` defaults to the
@@ -138,6 +139,11 @@ pub struct Link {
     pub name: String,
     /// Inertia in the link frame; [`SpatialInertia::ZERO`] for a link without `<inertial>`.
     pub inertia: SpatialInertia,
+    /// Why the `<inertial>` is not physically consistent (not positive
+    /// definite, the triangle inequality broken, mass 0 with a rotational
+    /// inertia), `None` when it is. The tree keeps such a link: a chain refuses
+    /// it on a moving body and warns of it elsewhere ([`crate::model::Chain::warnings`]).
+    pub inertia_fault: Option<String>,
     /// Visual shapes.
     pub visuals: Vec<Shape>,
     /// Collision shapes.
@@ -521,9 +527,9 @@ impl Reader<'_> {
             if name.is_empty() {
                 return Err(bad("empty name".into()));
             }
-            let inertia = match child(*node, "inertial") {
+            let (inertia, inertia_fault) = match child(*node, "inertial") {
                 Some(i) => link_inertia(i).map_err(bad)?,
-                None => SpatialInertia::ZERO,
+                None => (SpatialInertia::ZERO, None),
             };
             let mut visuals = Vec::new();
             for v in children(*node, "visual") {
@@ -543,7 +549,7 @@ impl Reader<'_> {
             if link_index.insert(name.to_string(), links.len()).is_some() {
                 return Err(bad("defined twice".into()));
             }
-            links.push(Link { name: name.to_string(), inertia, visuals, collisions, line });
+            links.push(Link { name: name.to_string(), inertia, inertia_fault, visuals, collisions, line });
         }
         if links.is_empty() {
             return Err(Error::InvalidTree { path: self.source.into(), reason: "the URDF has no links".into() });
@@ -651,24 +657,32 @@ impl Reader<'_> {
 
 type Joints = (Vec<Joint>, HashMap<String, usize>, Topology);
 
-/// A link's `<inertial>` as a spatial inertia in the link frame. Mass 0 with
-/// zero inertia is a massless frame link, as makers write them (Panda's
-/// `panda_link8`, UR's `ee_link`): [`SpatialInertia::ZERO`]. Only the chain's
-/// moving bodies, after merging, need a positive-definite inertia ([`crate::model::Chain::new`]).
-fn link_inertia(node: Node) -> std::result::Result<SpatialInertia, String> {
+/// A link's `<inertial>` as a spatial inertia in the link frame, and what is
+/// physically inconsistent about it (`None` when nothing). Mass 0 with zero
+/// inertia is a massless frame link, as makers write them (Panda's
+/// `panda_link8`, UR's `ee_link`): [`SpatialInertia::ZERO`]. Numbers that are
+/// not finite, a negative mass and values beyond the bounds are errors; an
+/// inconsistent rotational inertia is kept with its fault, because only the
+/// chain's moving bodies need a positive-definite one ([`crate::model::Chain::new`]):
+/// makers' files carry such links off the arm (antennas on a mobile base).
+fn link_inertia(node: Node) -> std::result::Result<(SpatialInertia, Option<String>), String> {
     let mass = child(node, "mass").ok_or("<inertial> lacks <mass value=\"...\"/>")?;
     let m = number(mass, "value")?;
     let t = child(node, "inertia").ok_or("<inertial> lacks <inertia .../>")?;
     let [ixx, ixy, ixz, iyy, iyz, izz] = ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"].map(|k| number(t, k));
     let (ixx, ixy, ixz, iyy, iyz, izz) = (ixx?, ixy?, ixz?, iyy?, iyz?, izz?);
     let i = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+    if i.iter().any(|x| !x.is_finite()) {
+        return Err(format!("inertia has a non-finite entry: {:?}", i.as_slice()));
+    }
     if m == 0.0 {
         if i.iter().any(|x| *x != 0.0) {
-            return Err(format!(
+            let fault = format!(
                 "mass is 0 but the inertia is not (ixx={ixx}, iyy={iyy}, izz={izz}): a massless link has no rotational inertia"
-            ));
+            );
+            return Ok((SpatialInertia::ZERO, Some(fault)));
         }
-        return Ok(SpatialInertia::ZERO);
+        return Ok((SpatialInertia::ZERO, None));
     }
     if !m.is_finite() || m < 0.0 {
         return Err(format!("mass must be positive (or 0 for a massless frame) and finite, got {m:?}"));
@@ -678,12 +692,12 @@ fn link_inertia(node: Node) -> std::result::Result<SpatialInertia, String> {
         let f = |k| o.and_then(|o| numbers::<3>(o, k).ok().flatten()).unwrap_or([0.0; 3]);
         format!("inertial origin is not finite: xyz {} rpy {}", fmt3(&f("xyz")), fmt3(&f("rpy")))
     })?;
-    check_inertia(&i)?;
     if m > MAX_MASS || i.iter().any(|x| x.abs() > MAX_INERTIA) {
         return Err(format!("mass {m} kg or inertia beyond {MAX_MASS:e} kg / {MAX_INERTIA:e} kg·m²"));
     }
+    let fault = check_inertia(&i).err();
     // The inertial frame may be rotated (rpy): express I_com in the link frame.
-    Ok(SpatialInertia::from_com(m, Vector3::zeros(), i).to_parent(&pose_from_xyz_rpy(xyz, rpy)))
+    Ok((SpatialInertia::from_com(m, Vector3::zeros(), i).to_parent(&pose_from_xyz_rpy(xyz, rpy)), fault))
 }
 
 /// A `<visual>` or `<collision>`: its origin and geometry.

@@ -54,6 +54,7 @@ impl Setup {
         let base = scene.base_frame.clone().unwrap_or_else(|| tree.links[tree.root].name.clone());
         let chain =
             Chain::new(&tree, &base, &scene.tool_frame, &ChainOptions::default())?.with_gravity(gravity_if(gravity));
+        chain.print_warnings();
         let frame = chain.frame_id(&scene.tool_frame)?;
         let Some(tool_body) = chain.frames[frame].body else {
             return Err(field_err(
