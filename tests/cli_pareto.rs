@@ -217,3 +217,82 @@ fn evaluate_marks_the_runs_pareto_rejects_at_a_torque_limit() {
     }
     assert_eq!(marked, 4, "the paper's task 1: grasps 1, 2, 9 and 10 exceed the shoulder's 50 N·m");
 }
+
+/// The paper's scene without its `[gripper]` table, written into `dir`.
+fn scene_without_gripper(dir: &std::path::Path) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(common::repo("scenes/paper.toml")).unwrap();
+    let (start, end) = (text.find("[gripper]").unwrap(), text.find("[grasp_space]").unwrap());
+    let urdf = common::repo("urdf/baxter.urdf");
+    let text =
+        format!("{}{}", &text[..start], &text[end..])
+            .lines()
+            .map(|l| {
+                if l.starts_with("urdf =") {
+                    format!("urdf = {:?}", urdf.display().to_string())
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+    let path = dir.join("no_gripper.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// No hand is assumed: without `[gripper]`, what needs one (pareto's and
+/// robust's filter, the dense candidates, the friction model) exits 2 naming
+/// the missing table and writes nothing; evaluate runs, its metrics those of
+/// the paper's scene (the gripper does not enter them), and its report says
+/// that no gripper checks were made. A `[gripper]` without its palm is refused.
+#[test]
+fn a_scene_without_a_gripper_is_refused_where_a_hand_is_needed() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = scene_without_gripper(dir.path());
+    let scene = scene.to_str().unwrap();
+    let needs: [&[&str]; 4] = [
+        &["pareto", "--task", "tasks/task1.toml"],
+        &["robust", "--task", "tasks/task1.toml", "--samples", "2", "--vary", "object.position=0.01"],
+        &["evaluate", "--task", "tasks/task1.toml", "--grasps", "dense"],
+        &["simulate", "--task", "tasks/task1.toml", "--grasp", "3", "--grasp-model", "friction"],
+    ];
+    for (k, args) in needs.iter().enumerate() {
+        let out = dir.path().join(format!("refused{k}"));
+        let o = bin().args(*args).args(["--scene", scene, "--out"]).arg(&out).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("no_gripper.toml: field 'gripper': missing"), "{args:?}: {err}");
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+    let (e, paper) = (dir.path().join("e"), dir.path().join("paper"));
+    let o = bin().args(["evaluate", "--task", "tasks/task1.toml", "--scene", scene, "--out"]).arg(&e).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("no gripper checks were made"));
+    let report = std::fs::read_to_string(e.join("report/report.md")).unwrap();
+    assert!(report.contains("The scene has no `[gripper]`: no gripper checks were made"), "{report}");
+    let o = bin().args(["evaluate", "--task", "tasks/task1.toml", "--quiet", "--out"]).arg(&paper).output().unwrap();
+    assert!(o.status.success());
+    let runs = |d: &std::path::Path| -> Value {
+        let v: Value = serde_json::from_str(&std::fs::read_to_string(d.join("report/summary.json")).unwrap()).unwrap();
+        v["runs"].clone()
+    };
+    assert_eq!(runs(&e), runs(&paper));
+    let text = std::fs::read_to_string(common::repo("scenes/paper.toml")).unwrap();
+    let no_palm: String = text.lines().filter(|l| !l.starts_with("palm =")).collect::<Vec<_>>().join("\n");
+    let no_palm = no_palm.replace(
+        "urdf = \"../urdf/baxter.urdf\"",
+        &format!("urdf = {:?}", common::repo("urdf/baxter.urdf").display().to_string()),
+    );
+    let path = dir.path().join("no_palm.toml");
+    std::fs::write(&path, no_palm).unwrap();
+    let o = bin()
+        .args(["evaluate", "--task", "tasks/task1.toml", "--scene"])
+        .arg(&path)
+        .arg("--out")
+        .arg(dir.path().join("np"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("no_palm.toml") && err.contains("missing field `palm`"), "{err}");
+}

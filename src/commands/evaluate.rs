@@ -58,6 +58,9 @@ pub fn run(opts: &EvaluateOptions) -> anyhow::Result<()> {
         writeln!(stdout)?;
     } else if !opts.quiet {
         write!(stdout, "{}", markdown::tables(&inputs, &outcomes, opts.norm))?;
+        if !inputs.setup.scene.has_gripper {
+            writeln!(stdout, "{}", markdown::NO_GRIPPER)?;
+        }
         writeln!(stdout, "wrote {}", report_md.display())?;
     }
     if interrupted {

@@ -78,6 +78,7 @@ fn prepare(r: &ParetoRequest) -> anyhow::Result<Prepared> {
     if let Some(i) = r.integrator {
         inputs.setup.scene.ik.integrator = i;
     }
+    inputs.setup.scene.require_gripper(crate::pipeline::selection::FILTER_NEEDS)?;
     super::check_grip_objective(&r.objectives, &inputs)?;
     let digests = super::input_digests(&inputs, &selection, Vec::new())?;
     Ok(Prepared { inputs, objectives: r.objectives.clone(), weights, digests })

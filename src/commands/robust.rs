@@ -98,6 +98,9 @@ pub fn prepare(request: &RobustRequest) -> anyhow::Result<Study> {
     };
     let mut inputs = Inputs::load(&spec)?;
     inputs.setup.scene.ik.integrator = request.integrator.unwrap_or(Integrator::Taylor);
+    if request.feasibility == Feasibility::Filter {
+        inputs.setup.scene.require_gripper(crate::pipeline::selection::FILTER_NEEDS)?;
+    }
     let vary = parse_vary(&request.vary).map_err(|e| BadInput(format!("--vary: {e}")))?;
     if vary.iter().any(|v| v.key == crate::planning::variation::VaryKey::TaskTimeLaw) {
         if let Some(t) = inputs.tasks.iter().find(|t| t.path.is_some()) {

@@ -349,6 +349,9 @@ fn finish(
         }
         let c: Vec<String> = counts.iter().map(|(k, v)| format!("{v} {k}")).collect();
         println!("{} simulated runs: {}", summaries.len(), c.join(", "));
+        if !inputs.setup.scene.has_gripper {
+            println!("{}", markdown::NO_GRIPPER);
+        }
         println!("wrote {}", report.display());
     }
     if interrupted {

@@ -143,6 +143,9 @@ pub fn evaluation_report(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm, 
         );
     }
     let _ = writeln!(md, "Scene: `{}`. {}\n", s.source, s.description);
+    if !s.has_gripper {
+        let _ = writeln!(md, "{NO_GRIPPER}\n");
+    }
     let p = s.object.base_from_object.translation.vector;
     let _ = writeln!(
         md,
@@ -174,6 +177,9 @@ pub fn evaluation_report(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm, 
     }
     md
 }
+
+/// What report.md and the terminal say for a scene without `[gripper]`.
+pub const NO_GRIPPER: &str = "The scene has no `[gripper]`: no gripper checks were made (opening range, fingers and palm against the object and the table; the object is welded to the tool frame).";
 
 /// One line per simulated run for the terminal and report.md.
 #[must_use]

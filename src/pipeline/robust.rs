@@ -530,6 +530,9 @@ pub fn evaluate_units(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<UnitResult>, crate::error::Error> {
     use rayon::prelude::*;
+    if feasibility == Feasibility::Filter {
+        base.scene.require_gripper(crate::pipeline::selection::FILTER_NEEDS)?;
+    }
     let worlds: Vec<_> = selected
         .iter()
         .map(|&u| {

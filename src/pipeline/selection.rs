@@ -100,6 +100,10 @@ pub struct ParetoReport {
     pub candidates: Vec<CandidateRow>,
 }
 
+/// What needs the scene's `[gripper]` in the feasibility filter, for the error without one.
+pub const FILTER_NEEDS: &str =
+    "the feasibility filter (the opening range, the fingers and palm against the object and the table)";
+
 /// Every candidate through the feasibility filter, in parallel, results in input
 /// order. `progress` is called once per finished candidate.
 pub fn evaluate_candidates(
@@ -108,6 +112,7 @@ pub fn evaluate_candidates(
     grasps: &[Grasp],
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<CandidateOutcome>, Error> {
+    setup.scene.require_gripper(FILTER_NEEDS)?;
     let geometry = Geometry::new(setup);
     grasps
         .par_iter()

@@ -185,6 +185,9 @@ impl Inputs {
             None => defaults::paper_scene()?,
         };
         if let Some(m) = spec.grasp_model {
+            if m == GraspModel::Friction {
+                scene.require_gripper("--grasp-model friction")?;
+            }
             scene.gripper.model = m;
             scene.gripper.validate().map_err(|(field, reason)| {
                 BadInput(format!("--grasp-model {}: {}: {field}: {reason}", m.name(), scene.source))
@@ -294,6 +297,7 @@ pub fn resolve_grasps(
     let (all, set, described): (std::borrow::Cow<[Grasp]>, String, String) = match &selection.source {
         GraspSource::Scene => (scene.grasps.as_slice().into(), "scene".into(), format!("the scene {}", scene.source)),
         GraspSource::Dense => {
+            scene.require_gripper("--grasps dense (the candidates are inset by the fingers' width)")?;
             let n = scene.grasp_space.count(&scene.object.size, scene.gripper.finger[0]);
             let field = format!("{}: grasp_space.spacing", scene.source);
             limits.check_input(&field, "dense candidates", n, limits.candidates)?;

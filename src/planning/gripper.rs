@@ -59,20 +59,28 @@ pub struct PadPatch {
 }
 
 /// `[gripper]` of a scene. Lengths in m, tool-frame axes (x across the finger width, y closing, z approach).
+/// The opening range and the boxes are required: no robot's hand is assumed
+/// ([`Gripper::default`] is Baxter's, a placeholder for a scene without `[gripper]`,
+/// which [`crate::planning::Scene::require_gripper`] refuses where a hand is needed).
 #[derive(Clone, Debug, Deserialize, serde::Serialize, PartialEq)]
-#[serde(deny_unknown_fields, default)]
+#[serde(deny_unknown_fields)]
 pub struct Gripper {
     /// How the simulation holds the object (`fixed`, the default, or `friction`).
+    #[serde(default)]
     pub model: GraspModel,
     /// Squeeze force of each finger (N); required by the friction model and the grip objective.
+    #[serde(default)]
     pub force: Option<f64>,
     /// Friction coefficient between the pads and the object; required likewise.
+    #[serde(default)]
     pub friction: Option<f64>,
     /// Mass of one finger in the simulation (kg) when the URDF has no finger links of its own
     /// (`finger_links`); default 0.05.
+    #[serde(default = "default_finger_mass")]
     pub finger_mass: f64,
     /// The URDF's two finger links (closing along tool +y and −y): the simulated fingers
     /// take their mass and inertia (with the links below them) from these.
+    #[serde(default)]
     pub finger_links: Option<[String; 2]>,
     /// Widest gap between the finger pads.
     pub max_opening: f64,
@@ -88,13 +96,17 @@ pub struct Gripper {
     pub palm_center: f64,
 }
 
+fn default_finger_mass() -> f64 {
+    0.05
+}
+
 impl Default for Gripper {
     fn default() -> Self {
         Gripper {
             model: GraspModel::Fixed,
             force: None,
             friction: None,
-            finger_mass: 0.05,
+            finger_mass: default_finger_mass(),
             finger_links: None,
             max_opening: 0.0577,
             min_opening: 0.016,

@@ -28,8 +28,7 @@ struct SceneFile {
     controller: ControllerSettings,
     #[serde(default)]
     timing: Timing,
-    #[serde(default)]
-    gripper: crate::planning::Gripper,
+    gripper: Option<crate::planning::Gripper>,
     #[serde(default)]
     grasp_space: crate::planning::GraspSpace,
     #[serde(default)]
@@ -252,8 +251,11 @@ pub struct Scene {
     pub controller: ControllerSettings,
     /// `[timing]`.
     pub timing: Timing,
-    /// `[gripper]`.
+    /// `[gripper]` (Baxter's values as a placeholder when the scene has none:
+    /// see [`Scene::has_gripper`] and [`Scene::require_gripper`]).
     pub gripper: crate::planning::Gripper,
+    /// Whether the scene has a `[gripper]` table.
+    pub has_gripper: bool,
     /// `[grasp_space]`.
     pub grasp_space: crate::planning::GraspSpace,
     /// `[safety]`.
@@ -314,11 +316,28 @@ impl Scene {
             ik: f.ik,
             controller: f.controller,
             timing: f.timing,
-            gripper: f.gripper,
+            has_gripper: f.gripper.is_some(),
+            gripper: f.gripper.unwrap_or_default(),
             grasp_space: f.grasp_space,
             safety: f.safety,
             checks: f.checks,
         })
+    }
+
+    /// `Ok` when the scene has a `[gripper]`; else an error naming the missing
+    /// table and what needs it (`needed_by`, for example "pareto's gripper checks").
+    pub fn require_gripper(&self, needed_by: &str) -> Result<(), Error> {
+        if self.has_gripper {
+            return Ok(());
+        }
+        Err(field_err(
+            &self.source,
+            "gripper",
+            format!(
+                "missing: {needed_by} needs the robot's hand (max_opening, min_opening, finger, finger_tip, palm, palm_center; \
+                 docs/formats.md); no hand is assumed (Baxter's is in scenes/paper.toml)"
+            ),
+        ))
     }
 
     /// The dense candidate set of `[grasp_space]` on this scene's object.
@@ -498,7 +517,9 @@ fn settings(f: &SceneFile, limits: &Limits, source: &str) -> Result<(), Error> {
     if t.approach <= 0.0 || t.descend <= 0.0 || t.retreat <= 0.0 || t.hold < 0.0 {
         return Err(bad("timing", format!("durations must be positive (hold may be 0), got {t:?}")));
     }
-    f.gripper.validate().map_err(|(field, r)| bad(field, r))?;
+    if let Some(g) = &f.gripper {
+        g.validate().map_err(|(field, r)| bad(field, r))?;
+    }
     f.grasp_space.validate().map_err(|(field, r)| bad(field, r))?;
     f.safety.validate().map_err(|(field, r)| bad(field, r))?;
     Ok(())
