@@ -166,9 +166,13 @@ pub struct DynamicsArgs {
     /// Baxter's shorthand for --base base --tip <arm>_gripper (the default on Baxter's URDF).
     #[arg(long, value_enum, conflicts_with = "tip")]
     arm: Option<Arm>,
-    /// Frame for the pose, Jacobian, metrics and payload offset (default: the tip).
+    /// Frame for the pose, Jacobian, metrics and payload offset (default: the tip; with a tool offset, `tcp`).
     #[arg(long)]
     frame: Option<String>,
+    /// A tool frame `tcp` fixed beyond the tip at X,Y,Z (m) and optionally turned by
+    /// ROLL,PITCH,YAW (rad; R = Rz·Ry·Rx), as a scene's `[robot] tool_offset`.
+    #[arg(long, value_parser = offset, allow_hyphen_values = true)]
+    tool_offset: Option<[f64; 6]>,
     /// Gravity (0, 0, -9.81) m/s² in the base frame, or none.
     #[arg(long, value_enum, default_value = "on")]
     gravity: OnOff,
@@ -444,6 +448,20 @@ fn triple(s: &str) -> Result<[f64; 3], String> {
     Ok(out)
 }
 
+/// `X,Y,Z` or `X,Y,Z,ROLL,PITCH,YAW`.
+fn offset(s: &str) -> Result<[f64; 6], String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    if parts.len() != 3 && parts.len() != 6 {
+        return Err(format!("expected X,Y,Z or X,Y,Z,ROLL,PITCH,YAW (m, rad), got '{s}'"));
+    }
+    let mut out = [0.0; 6];
+    out[..3].copy_from_slice(&triple(&parts[..3].join(","))?);
+    if parts.len() == 6 {
+        out[3..].copy_from_slice(&triple(&parts[3..].join(","))?);
+    }
+    Ok(out)
+}
+
 fn parse_integrator(s: &str) -> Result<crate::kinematics::ik::Integrator, String> {
     match s {
         "rk4" => Ok(crate::kinematics::ik::Integrator::Rk4),
@@ -498,6 +516,7 @@ impl DynamicsArgs {
             urdf: self.urdf.unwrap_or_else(|| PathBuf::from("urdf/baxter.urdf")),
             chain,
             frame: self.frame,
+            tool_offset: self.tool_offset,
             gravity: on(self.gravity),
             damping: on(self.damping),
             payload,

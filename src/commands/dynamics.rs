@@ -51,6 +51,9 @@ pub struct DynamicsOptions {
     pub chain: ChainSpec,
     /// Frame of the pose, Jacobian, metrics and payload (default: the tool frame).
     pub frame: Option<String>,
+    /// A tool frame ([`crate::pipeline::setup::TOOL_OFFSET_FRAME`]) fixed beyond the tip:
+    /// x, y, z (m), roll, pitch, yaw (rad).
+    pub tool_offset: Option<[f64; 6]>,
     /// Gravity on.
     pub gravity: bool,
     /// Joint damping in the torques.
@@ -90,11 +93,22 @@ pub fn run(opts: &DynamicsOptions) -> anyhow::Result<usize> {
             (base.clone().unwrap_or_else(|| tree.links[tree.root].name.clone()), tip.clone())
         }
     };
-    let frame_name = opts.frame.clone().unwrap_or_else(|| tip.clone());
+    let tcp = crate::pipeline::setup::TOOL_OFFSET_FRAME;
+    let default_frame = if opts.tool_offset.is_some() { tcp.to_string() } else { tip.clone() };
+    let frame_name = opts.frame.clone().unwrap_or(default_frame);
     let mut chain = Chain::new(&tree, &base, &tip, &ChainOptions::default())?
         .with_gravity(gravity_if(opts.gravity))
         .with_joint_damping(opts.damping);
     chain.print_warnings();
+    if let Some(o) = opts.tool_offset {
+        let offset = crate::spatial::pose_from_xyz_rpy([o[0], o[1], o[2]], [o[3], o[4], o[5]]);
+        chain = chain.with_frame(tcp, &tip, offset).map_err(|_| {
+            BadInput(format!(
+                "--tool-offset: {} has a link named '{tcp}' already: give it as --frame",
+                opts.urdf.display()
+            ))
+        })?;
+    }
     chain.frame_id(&frame_name)?;
     if let Some(p) = &opts.payload {
         let frame_from_com = Pose::from_parts(Translation3::from(Vector3::from(p.xyz)), rotation_from_rpy(p.rpy));

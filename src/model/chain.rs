@@ -269,9 +269,39 @@ impl Chain {
         self
     }
 
+    /// A copy with a frame `name` fixed at `parent_from_frame` in the frame
+    /// `parent` (a tool centre point beyond the URDF's flange). An error names
+    /// a parent the chain lacks or a name it already has.
+    pub fn with_frame(&self, name: &str, parent: &str, parent_from_frame: Pose) -> Result<Chain> {
+        let p = &self.frames[self.frame_id(parent)?];
+        if self.frame_index.contains_key(name) {
+            return Err(Error::InvalidChain {
+                path: self.source.clone(),
+                base: self.base_link.clone(),
+                tip: self.tip_frame.clone(),
+                reason: format!("a frame named '{name}' exists already"),
+            });
+        }
+        let frame = Frame { name: name.into(), body: p.body, body_from_frame: p.body_from_frame * parent_from_frame };
+        let mut out = self.clone();
+        out.frame_index.insert(name.into(), out.frames.len());
+        out.frames.push(frame);
+        Ok(out)
+    }
+
     /// A copy of this chain carrying `payload`: its inertia is added to the body
     /// its frame is on, and its CoM becomes a frame named `payload`.
     pub fn with_payload(&self, payload: &Payload) -> Result<Chain> {
+        self.carrying(payload, Some("payload"))
+    }
+
+    /// A copy of this chain carrying `load` (a hand the URDF lacks) without a
+    /// frame for its CoM: the arm's own mass, not the held object's.
+    pub fn with_load(&self, load: &Payload) -> Result<Chain> {
+        self.carrying(load, None)
+    }
+
+    fn carrying(&self, payload: &Payload, com_frame: Option<&str>) -> Result<Chain> {
         let bad = |reason: String| Error::InvalidPayload { reason };
         if !payload.mass.is_finite() || payload.mass <= 0.0 {
             return Err(bad(format!("mass must be positive and finite, got {:?}", payload.mass)));
@@ -294,8 +324,10 @@ impl Chain {
         let mut out = self.clone();
         out.bodies[body].inertia +=
             SpatialInertia::from_com(payload.mass, Vector3::zeros(), payload.inertia_com).to_parent(&body_from_com);
-        out.frame_index.insert("payload".into(), out.frames.len());
-        out.frames.push(Frame { name: "payload".into(), body: Some(body), body_from_frame: body_from_com });
+        if let Some(name) = com_frame {
+            out.frame_index.insert(name.into(), out.frames.len());
+            out.frames.push(Frame { name: name.into(), body: Some(body), body_from_frame: body_from_com });
+        }
         Ok(out)
     }
 

@@ -16,6 +16,9 @@ use crate::planning::{
 };
 use crate::spatial::Pose;
 
+/// The name of the tool frame that `[robot] tool_offset` places beyond the URDF's `tool_frame`.
+pub const TOOL_OFFSET_FRAME: &str = "tcp";
+
 /// The loaded robot and scene every run of a sweep shares.
 #[derive(Clone, Debug)]
 pub struct Setup {
@@ -27,6 +30,8 @@ pub struct Setup {
     pub chain: Chain,
     /// Index of the tool (grasp) frame in `chain`.
     pub frame: usize,
+    /// Its name: the scene's `tool_frame`, or [`TOOL_OFFSET_FRAME`] with a `tool_offset`.
+    pub tool_name: String,
     /// The moving body that carries the tool frame (the tool frame is never fixed to the base).
     pub tool_body: usize,
     /// The start posture, one angle per coordinate of `chain`.
@@ -52,10 +57,23 @@ impl Setup {
         };
         let gravity = gravity.unwrap_or(scene.gravity);
         let base = scene.base_frame.clone().unwrap_or_else(|| tree.links[tree.root].name.clone());
-        let chain =
+        let mut chain =
             Chain::new(&tree, &base, &scene.tool_frame, &ChainOptions::default())?.with_gravity(gravity_if(gravity));
         chain.print_warnings();
-        let frame = chain.frame_id(&scene.tool_frame)?;
+        let tool_name = match &scene.tool_offset {
+            Some(offset) => {
+                chain = chain.with_frame(TOOL_OFFSET_FRAME, &scene.tool_frame, *offset).map_err(|_| {
+                    field_err(
+                        &scene.source,
+                        "robot.tool_offset",
+                        format!("the URDF has a link named '{TOOL_OFFSET_FRAME}', the name of the offset tool frame: give it as tool_frame without an offset"),
+                    )
+                })?;
+                TOOL_OFFSET_FRAME.to_string()
+            }
+            None => scene.tool_frame.clone(),
+        };
+        let frame = chain.frame_id(&tool_name)?;
         let Some(tool_body) = chain.frames[frame].body else {
             return Err(field_err(
                 &scene.source,
@@ -63,8 +81,11 @@ impl Setup {
                 format!("'{}' is fixed to the base: no joint of the arm moves it", scene.tool_frame),
             ));
         };
+        if let Some(hand) = scene.gripper.hand_payload(&tool_name) {
+            chain = chain.with_load(&hand).map_err(|e| field_err(&scene.source, "gripper.mass", e.to_string()))?;
+        }
         let q_start = start_posture(&scene, &chain)?;
-        Ok(Setup { scene, tree, chain, frame, tool_body, q_start, urdf_digest })
+        Ok(Setup { scene, tree, chain, frame, tool_name, tool_body, q_start, urdf_digest })
     }
 
     /// Whether gravity is on (the scene's setting or its override): read from
@@ -79,7 +100,7 @@ impl Setup {
     pub fn payload(&self, tool_from_object: Pose) -> Payload {
         let o = &self.scene.object;
         Payload {
-            frame: self.scene.tool_frame.clone(),
+            frame: self.tool_name.clone(),
             frame_from_com: tool_from_object,
             mass: o.mass,
             inertia_com: o.inertia_com,

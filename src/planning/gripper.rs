@@ -82,6 +82,17 @@ pub struct Gripper {
     /// take their mass and inertia (with the links below them) from these.
     #[serde(default)]
     pub finger_links: Option<[String; 2]>,
+    /// The hand's mass (kg) for a URDF that lacks it: carried by the tool frame
+    /// as a payload (with `com` and `inertia`), like the object. `None`: the URDF's links are the hand.
+    #[serde(default)]
+    pub mass: Option<f64>,
+    /// The hand's CoM in the tool frame (m); default the palm box's centre.
+    #[serde(default)]
+    pub com: Option<[f64; 3]>,
+    /// The hand's inertia about its CoM, tool axes, `[ixx, iyy, izz, ixy, ixz, iyz]`
+    /// (kg·m²); default a uniform box of the palm's size.
+    #[serde(default)]
+    pub inertia: Option<[f64; 6]>,
     /// Widest gap between the finger pads.
     pub max_opening: f64,
     /// Narrowest gap (fingers closed).
@@ -108,6 +119,9 @@ impl Default for Gripper {
             friction: None,
             finger_mass: default_finger_mass(),
             finger_links: None,
+            mass: None,
+            com: None,
+            inertia: None,
             max_opening: 0.0577,
             min_opening: 0.016,
             finger: [0.042, 0.01, 0.113],
@@ -155,6 +169,25 @@ impl Gripper {
         if !(self.finger_mass.is_finite() && self.finger_mass > 0.0) {
             return Err(("gripper.finger_mass", format!("must be positive (kg), got {:?}", self.finger_mass)));
         }
+        if let Some(m) = self.mass {
+            if !(m.is_finite() && m > 0.0) {
+                return Err(("gripper.mass", format!("must be positive (kg), got {m:?}")));
+            }
+        }
+        if self.mass.is_none() && (self.com.is_some() || self.inertia.is_some()) {
+            return Err((
+                "gripper.mass",
+                "missing: com and inertia describe the hand's mass, which is not given".into(),
+            ));
+        }
+        if let Some(c) = self.com {
+            if c.iter().any(|x| !x.is_finite()) {
+                return Err(("gripper.com", format!("every value must be a finite number, got {c:?}")));
+            }
+        }
+        if let Some(p) = self.hand_payload("tool") {
+            crate::model::urdf::check_inertia(&p.inertia_com).map_err(|r| ("gripper.inertia", r))?;
+        }
         if self.model == GraspModel::Friction {
             if self.force.is_none() {
                 return Err(("gripper.force", "missing: the friction model needs the squeeze force (N)".into()));
@@ -173,6 +206,21 @@ impl Gripper {
             ));
         }
         Ok(())
+    }
+
+    /// The hand as a payload of `tool` (`None` without `mass`): `com` and
+    /// `inertia` as given, else the palm box's centre and a uniform box of its size.
+    #[must_use]
+    pub fn hand_payload(&self, tool: &str) -> Option<crate::model::Payload> {
+        let mass = self.mass?;
+        let com = self.com.unwrap_or([0.0, 0.0, self.palm_center]);
+        let frame_from_com =
+            Pose::from_parts(Translation3::new(com[0], com[1], com[2]), nalgebra::Rotation3::identity());
+        let inertia_com = match self.inertia {
+            Some([xx, yy, zz, xy, xz, yz]) => nalgebra::Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz),
+            None => crate::spatial::SpatialInertia::uniform_box(mass, Vector3::from(self.palm)).inertia_com(),
+        };
+        Some(crate::model::Payload { frame: tool.to_string(), frame_from_com, mass, inertia_com })
     }
 
     /// The pad-object contact at `grasp` on a box of edge lengths `size`: the

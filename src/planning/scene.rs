@@ -103,9 +103,20 @@ struct RobotFile {
     arm: Option<String>,
     base_frame: Option<String>,
     tool_frame: Option<String>,
+    tool_offset: Option<OffsetFile>,
     #[serde(default = "yes")]
     gravity: bool,
     start: toml::Table,
+}
+
+/// `tool_offset = { xyz = [...], rpy = [...] }`: a fixed transform (m, rad), each part optional.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OffsetFile {
+    #[serde(default)]
+    xyz: [f64; 3],
+    #[serde(default)]
+    rpy: [f64; 3],
 }
 
 fn yes() -> bool {
@@ -229,8 +240,11 @@ pub struct Scene {
     pub arm: Option<String>,
     /// The chain's base link (`None`: the URDF's root link).
     pub base_frame: Option<String>,
-    /// The tool (grasp) frame: the chain's tip.
+    /// The URDF frame the tool is fixed to: the chain's tip.
     pub tool_frame: String,
+    /// The tool (grasp) frame in `tool_frame` (`[robot] tool_offset`; `None`:
+    /// the tool frame is `tool_frame` itself).
+    pub tool_offset: Option<Pose>,
     /// Gravity on.
     pub gravity: bool,
     /// Start joint angles by joint name, as written.
@@ -306,6 +320,7 @@ impl Scene {
             arm: f.robot.arm,
             base_frame: f.robot.base_frame,
             tool_frame: robot.tool_frame,
+            tool_offset: robot.tool_offset,
             gravity: f.robot.gravity,
             start: robot.start,
             table,
@@ -362,8 +377,12 @@ impl Scene {
 /// `[robot]`: the tool frame and the start angles.
 struct RobotSpec {
     tool_frame: String,
+    tool_offset: Option<Pose>,
     start: Vec<(String, f64)>,
 }
+
+/// The largest `[robot] tool_offset` distance along any axis (m): no hand reaches further.
+const MAX_TOOL_OFFSET: f64 = 2.0;
 
 fn robot(r: &RobotFile, source: &str) -> Result<RobotSpec, Error> {
     let bad = |field: &str, reason: String| field_err(source, field, reason);
@@ -384,7 +403,21 @@ fn robot(r: &RobotFile, source: &str) -> Result<RobotSpec, Error> {
         check_finite(source, &format!("robot.start.{name}"), &[x])?;
         start.push((name.clone(), x));
     }
-    Ok(RobotSpec { tool_frame, start })
+    let tool_offset = match &r.tool_offset {
+        Some(o) => {
+            check_finite(source, "robot.tool_offset.xyz", &o.xyz)?;
+            check_finite(source, "robot.tool_offset.rpy", &o.rpy)?;
+            if o.xyz.iter().any(|x| x.abs() > MAX_TOOL_OFFSET) {
+                return Err(bad(
+                    "robot.tool_offset.xyz",
+                    format!("{:?} m: a tool more than {MAX_TOOL_OFFSET} m from its flange", o.xyz),
+                ));
+            }
+            Some(pose_from_xyz_rpy(o.xyz, o.rpy))
+        }
+        None => None,
+    };
+    Ok(RobotSpec { tool_frame, tool_offset, start })
 }
 
 fn table(t: &TableFile, source: &str) -> Result<Table, Error> {

@@ -152,6 +152,9 @@ pub struct RecordingInputs<'a> {
     pub task_start: f64,
     /// The pads of a friction grasp (`None`: the object is fixed to the hand).
     pub pads: Option<PadGeometry>,
+    /// `[robot] tool_offset`: the URDF frame the tool frame is fixed to, and
+    /// the offset (a `/tf` child named [`crate::pipeline::setup::TOOL_OFFSET_FRAME`]).
+    pub tool_offset: Option<(&'a str, Pose)>,
 }
 
 impl<'a> RecordingInputs<'a> {
@@ -174,6 +177,7 @@ impl<'a> RecordingInputs<'a> {
             analytic,
             task_start: t.approach + t.descend + t.hold,
             pads: PadGeometry::of(&s.gripper),
+            tool_offset: s.tool_offset.map(|o| (s.tool_frame.as_str(), o)),
         }
     }
 }
@@ -680,6 +684,9 @@ fn log_tf(ch: &Channels, inputs: &RecordingInputs, steps: &[(TreeStep, Option<us
         let x = j.origin * joint_motion(j.kind, &j.axis, qi.map_or(0.0, |i| step.q[i]));
         let x = if st.up { x.inverse() } else { x };
         transforms.push(transform(t, &tree.links[st.from].name, &tree.links[st.to].name, &x));
+    }
+    if let Some((parent, offset)) = &inputs.tool_offset {
+        transforms.push(transform(t, parent, crate::pipeline::setup::TOOL_OFFSET_FRAME, offset));
     }
     ch.tf.log_with_time(&FrameTransforms { transforms }, ns(t));
 }

@@ -198,7 +198,7 @@ impl FrictionGrip {
         fingers: [f64; 2],
         tool_from_object: Option<&Pose>,
     ) -> Result<Chain, Error> {
-        let tool = &setup.scene.tool_frame;
+        let tool = &setup.tool_name;
         let mut m = self.arm.clone();
         for (d, s) in fingers.iter().zip([1.0, -1.0]) {
             let com = Vector3::new(0.0, s * (d + self.spec.pad_half.y), self.spec.pad_z);

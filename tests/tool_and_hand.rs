@@ -1,0 +1,193 @@
+//! A robot as its maker ships it: a tool frame beyond the URDF's flange
+//! (`[robot] tool_offset`, `dynamics --tool-offset`) and a hand the URDF lacks
+//! (`[gripper] mass`, `com`, `inertia`), each against the same thing written
+//! into the URDF as a fixed link (merged by the chain, not placed by the offset code).
+
+mod common;
+
+use common::{bin, repo};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// `scenes/<name>` rewritten into `dir`: its URDF path absolute (or `urdf`), `edit` applied.
+fn scene(dir: &Path, name: &str, urdf: Option<&Path>, edit: impl Fn(String) -> String) -> PathBuf {
+    let text = std::fs::read_to_string(repo(&format!("scenes/{name}"))).unwrap();
+    let text: Vec<String> = text
+        .lines()
+        .map(|l| match l.strip_prefix("urdf = \"../") {
+            Some(rest) => {
+                let default = repo(rest.split('"').next().unwrap());
+                format!("urdf = {:?}", urdf.unwrap_or(&default).display().to_string())
+            }
+            None => l.to_string(),
+        })
+        .collect();
+    let out = dir.join(format!("{}_{name}", dir.read_dir().unwrap().count()));
+    std::fs::write(&out, edit(text.join("\n") + "\n")).unwrap();
+    out
+}
+
+/// `evaluate` of task 1, grasps 1, 5 and 9, on a scene: its summary's runs.
+fn evaluate(scene: &Path, out: &Path) -> Vec<Value> {
+    let o = bin()
+        .args(["evaluate", "--task", "tasks/task1.toml", "--grasps", "1,5,9", "--quiet", "--scene"])
+        .arg(scene)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(out.join("report/summary.json")).unwrap()).unwrap();
+    v["runs"].as_array().unwrap().clone()
+}
+
+/// The runs' statuses equal and their metrics within `tol` relative.
+fn same_runs(a: &[Value], b: &[Value], tol: f64) {
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(b) {
+        assert_eq!(x["status"], y["status"], "grasp {}", x["grasp"]);
+        assert_eq!(x["status"], "ok", "grasp {}", x["grasp"]);
+        for k in ["h_tov", "h_tme", "h_tem"] {
+            let (p, q) = (x["metrics"][k].as_f64().unwrap(), y["metrics"][k].as_f64().unwrap());
+            assert!((p - q).abs() <= tol * p.abs().max(q.abs()), "grasp {} {k}: {p} vs {q}", x["grasp"]);
+        }
+    }
+}
+
+/// The UR5's tool frame given as `wrist_3_link` plus an offset that turns and
+/// moves it (the URDF's `tool0` and `gripper_tcp` joints composed by hand:
+/// x turned by -90°, then 0.0823 + 0.15 m along y) gives the shipped scene's
+/// metrics, whose tool frame the URDF's fixed joints place.
+#[test]
+fn a_tool_offset_equals_the_same_frame_written_into_the_urdf() {
+    let dir = tempfile::tempdir().unwrap();
+    let shipped = scene(dir.path(), "ur5.toml", None, |t| t);
+    let offset = scene(dir.path(), "ur5.toml", None, |t| {
+        t.replace(
+            "tool_frame = \"gripper_tcp\"",
+            "tool_frame = \"wrist_3_link\"\ntool_offset = { xyz = [0.0, 0.2323, 0.0], rpy = [-1.57079632679, 0.0, 0.0] }",
+        )
+    });
+    assert_ne!(std::fs::read_to_string(&shipped).unwrap(), std::fs::read_to_string(&offset).unwrap());
+    let (a, b) = (evaluate(&shipped, &dir.path().join("a")), evaluate(&offset, &dir.path().join("b")));
+    same_runs(&a, &b, 1e-9);
+    // The recording's /tf has the offset frame under the URDF's flange link.
+    let out = dir.path().join("sim");
+    let o = bin()
+        .args(["simulate", "--task", "tasks/task1.toml", "--grasp", "5", "--scene"])
+        .arg(&offset)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mcap = std::fs::read(out.join("task1_g05.mcap")).unwrap();
+    let needle = b"wrist_3_link";
+    let tcp = mcap.windows(3).filter(|w| w == b"tcp").count();
+    assert!(tcp > 0 && mcap.windows(needle.len()).any(|w| w == needle), "no tcp frame in /tf");
+}
+
+/// `dynamics --tool-offset` at the Panda's hand equals `--frame panda_hand_tcp`,
+/// the URDF's own frame 0.1034 m along the hand's z: same pose, Jacobian and metrics.
+#[test]
+fn dynamics_with_a_tool_offset_equals_the_urdf_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let joints: Vec<String> = (1..=7).map(|i| format!("panda_joint{i}")).collect();
+    let header: Vec<String> =
+        ["q_", "v_", "a_"].iter().flat_map(|p| joints.iter().map(move |j| format!("{p}{j}"))).collect();
+    let row = ["0.1", "-0.7", "0.2", "-2.2", "0.3", "1.6", "0.7", "0.5", "-0.2", "0.1", "0.3", "0.2", "-0.4", "0.6"];
+    let row: Vec<&str> = row.iter().copied().chain(["1.0", "-0.5", "0.2", "0.4", "-1.0", "0.3", "0.8"]).collect();
+    let input = dir.path().join("in.csv");
+    std::fs::write(&input, format!("{}\n{}\n", header.join(","), row.join(","))).unwrap();
+    let run = |args: &[&str], out: &str| -> String {
+        let out = dir.path().join(out);
+        let o = bin()
+            .args(["dynamics", "--urdf", "urdf/panda.urdf", "--base", "panda_link0", "--input"])
+            .arg(&input)
+            .args(args)
+            .arg("--output")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(out).unwrap()
+    };
+    let urdf = run(&["--tip", "panda_hand_tcp"], "urdf.csv");
+    let offset = run(&["--tip", "panda_hand", "--tool-offset", "0,0,0.1034"], "offset.csv");
+    let values = |s: &str| -> Vec<f64> { s.lines().nth(1).unwrap().split(',').map(|x| x.parse().unwrap()).collect() };
+    assert_eq!(urdf.lines().next(), offset.lines().next());
+    let (a, b) = (values(&urdf), values(&offset));
+    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+        assert!((x - y).abs() <= 1e-9 * x.abs().max(1.0), "column {k}: {x} vs {y}");
+    }
+    let o = bin()
+        .args(["dynamics", "--urdf", "urdf/panda.urdf", "--tip", "panda_hand", "--tool-offset", "0,0"])
+        .arg("--input")
+        .arg(&input)
+        .arg("--output")
+        .arg(dir.path().join("bad.csv"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("X,Y,Z or X,Y,Z,ROLL,PITCH,YAW"));
+}
+
+/// A hand the URDF lacks, given as `[gripper] mass`, `com` and `inertia` (off
+/// the tool axis, with products of inertia), gives the metrics of the same
+/// hand written into the URDF as a link fixed to the tool frame; without
+/// `inertia` the default is a uniform box of the palm's size.
+#[test]
+fn a_hand_in_the_scene_equals_the_same_hand_in_the_urdf() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mass, com, i) = (0.73, [0.004, -0.006, -0.05], [0.0021, 0.0017, 0.0012, 0.0001, -0.0002, 0.00015]);
+    let hand = format!(
+        "<link name=\"extra_hand\"><inertial><origin xyz=\"{} {} {}\" rpy=\"0 0 0\"/><mass value=\"{mass}\"/>\
+         <inertia ixx=\"{}\" iyy=\"{}\" izz=\"{}\" ixy=\"{}\" ixz=\"{}\" iyz=\"{}\"/></inertial></link>\n\
+         <joint name=\"extra_hand_joint\" type=\"fixed\"><parent link=\"panda_hand_tcp\"/><child link=\"extra_hand\"/></joint>\n</robot>",
+        com[0], com[1], com[2], i[0], i[1], i[2], i[3], i[4], i[5]
+    );
+    let urdf = std::fs::read_to_string(repo("urdf/panda.urdf")).unwrap().replace("</robot>", &hand);
+    let urdf_path = dir.path().join("panda_with_hand.urdf");
+    std::fs::write(&urdf_path, urdf).unwrap();
+    let in_urdf = scene(dir.path(), "panda.toml", Some(&urdf_path), |t| t);
+    let gripper = |extra: &str| {
+        let extra = extra.to_string();
+        move |t: String| t.replace("[gripper]", &format!("[gripper]\nmass = {mass}\n{extra}"))
+    };
+    let in_scene = scene(dir.path(), "panda.toml", None, gripper(&format!("com = {com:?}\ninertia = {:?}", i)));
+    let (a, b) = (evaluate(&in_urdf, &dir.path().join("a")), evaluate(&in_scene, &dir.path().join("b")));
+    same_runs(&a, &b, 1e-9);
+    let bare = evaluate(&scene(dir.path(), "panda.toml", None, |t| t), &dir.path().join("c"));
+    let (tme_bare, tme_hand) =
+        (bare[0]["metrics"]["h_tme"].as_f64().unwrap(), b[0]["metrics"]["h_tme"].as_f64().unwrap());
+    assert!(tme_hand > 1.02 * tme_bare, "the hand adds effort: {tme_hand} vs {tme_bare}");
+    // The default inertia: a uniform box of the palm (0.06 x 0.2 x 0.065 m), m (b² + c²)/12 and so on.
+    let [x, y, z] = [0.06, 0.2, 0.065];
+    let boxed = [(y * y + z * z), (x * x + z * z), (x * x + y * y)].map(|s| mass * s / 12.0);
+    let explicit = scene(
+        dir.path(),
+        "panda.toml",
+        None,
+        gripper(&format!("inertia = [{:e}, {:e}, {:e}, 0.0, 0.0, 0.0]", boxed[0], boxed[1], boxed[2])),
+    );
+    let default = scene(dir.path(), "panda.toml", None, gripper(""));
+    same_runs(&evaluate(&explicit, &dir.path().join("d")), &evaluate(&default, &dir.path().join("e")), 1e-12);
+    // Bad values are named.
+    for (edit, want) in [
+        ("mass = -1.0", "gripper.mass"),
+        ("com = [0.0, 0.0, 0.0]", "gripper.mass"),
+        ("mass = 0.5\ninertia = [0.001, 0.001, 0.01, 0.0, 0.0, 0.0]", "gripper.inertia"),
+    ] {
+        let bad = scene(dir.path(), "panda.toml", None, move |t| t.replace("[gripper]", &format!("[gripper]\n{edit}")));
+        let o = bin()
+            .args(["evaluate", "--task", "tasks/task1.toml", "--scene"])
+            .arg(&bad)
+            .arg("--out")
+            .arg(dir.path().join("bad"))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{edit}: {err}");
+        assert!(err.contains(want), "{edit}: {err}");
+    }
+}
