@@ -5,27 +5,9 @@
 
 mod common;
 
-use common::{bin, repo};
+use common::{bin, repo, rewritten_scene as scene};
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-
-/// `scenes/<name>` rewritten into `dir`: its URDF path absolute (or `urdf`), `edit` applied.
-fn scene(dir: &Path, name: &str, urdf: Option<&Path>, edit: impl Fn(String) -> String) -> PathBuf {
-    let text = std::fs::read_to_string(repo(&format!("scenes/{name}"))).unwrap();
-    let text: Vec<String> = text
-        .lines()
-        .map(|l| match l.strip_prefix("urdf = \"../") {
-            Some(rest) => {
-                let default = repo(rest.split('"').next().unwrap());
-                format!("urdf = {:?}", urdf.unwrap_or(&default).display().to_string())
-            }
-            None => l.to_string(),
-        })
-        .collect();
-    let out = dir.join(format!("{}_{name}", dir.read_dir().unwrap().count()));
-    std::fs::write(&out, edit(text.join("\n") + "\n")).unwrap();
-    out
-}
+use std::path::Path;
 
 /// `evaluate` of task 1, grasps 1, 5 and 9, on a scene: its summary's runs.
 fn evaluate(scene: &Path, out: &Path) -> Vec<Value> {

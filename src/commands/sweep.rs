@@ -336,6 +336,19 @@ fn finish(
     let figures = write_evaluation(inputs, &outcomes, Norm::Integral, out, interrupted)?;
     let mut md = markdown::evaluation_report(inputs, &outcomes, Norm::Integral, interrupted);
     md.push_str(&write_simulation_report(inputs, &summaries, &traces, out)?);
+    let margins: std::collections::HashMap<(&str, usize), Option<f64>> = outcomes
+        .iter()
+        .flat_map(|o| {
+            o.runs.iter().map(|r| ((r.task.as_str(), r.grasp), r.metrics.as_ref().and_then(|m| m.grip_margin)))
+        })
+        .collect();
+    let agreement = crate::sim::grip::GripAgreement::of(
+        summaries.iter().map(|s| (margins.get(&(s.task.as_str(), s.grasp)).copied().flatten(), s)),
+    )
+    .map(|a| markdown::grip_agreement_line(&a));
+    if let Some(line) = &agreement {
+        md.push_str(&format!("\n{line}\n"));
+    }
     write_page(inputs, &outcomes, &figures, Some(&summaries), out)?;
     let report = out.join("report").join("report.md");
     write_bytes(&report, md.as_bytes())?;
@@ -349,6 +362,9 @@ fn finish(
         }
         let c: Vec<String> = counts.iter().map(|(k, v)| format!("{v} {k}")).collect();
         println!("{} simulated runs: {}", summaries.len(), c.join(", "));
+        if let Some(line) = &agreement {
+            println!("{line}");
+        }
         if !inputs.setup.scene.has_gripper {
             println!("{}", markdown::NO_GRIPPER);
         }

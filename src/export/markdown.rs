@@ -181,6 +181,35 @@ pub fn evaluation_report(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm, 
 /// What report.md and the terminal say for a scene without `[gripper]`.
 pub const NO_GRIPPER: &str = "The scene has no `[gripper]`: no gripper checks were made (opening range, fingers and palm against the object and the table; the object is welded to the tool frame).";
 
+/// The grip margin's prediction against the friction simulation, one line
+/// for the terminal and report.md, each disagreement named.
+#[must_use]
+pub fn grip_agreement_line(a: &crate::sim::grip::GripAgreement) -> String {
+    use crate::sim::grip::{PREDICTS_HOLD, PREDICTS_SLIP};
+    let share = if a.comparable > 0 { 100.0 * a.agree as f64 / a.comparable as f64 } else { f64::NAN };
+    let mut s = format!(
+        "Grip margin against the friction simulation: {} of {} comparable runs agree ({share:.0} %; a margin of at least {PREDICTS_HOLD} predicts a hold, below {PREDICTS_SLIP} a slip, between them no prediction).",
+        a.agree, a.comparable
+    );
+    if !a.disagreements.is_empty() {
+        let named: Vec<String> = a
+            .disagreements
+            .iter()
+            .map(|(m, r)| {
+                let predicted = if *m >= PREDICTS_HOLD { "a hold" } else { "a slip" };
+                format!(
+                    "{} grasp {}: margin {m:.2} predicts {predicted}, simulated {}",
+                    r.task,
+                    r.label,
+                    sim_status_line(r)
+                )
+            })
+            .collect();
+        let _ = write!(s, " {} disagree: {}.", a.disagreements.len(), named.join("; "));
+    }
+    s
+}
+
 /// One line per simulated run for the terminal and report.md.
 #[must_use]
 pub fn sim_comparison_table(summaries: &[SimSummary]) -> String {

@@ -265,3 +265,58 @@ const SQUEEZE_DAMPING: f64 = 1e4;
 /// The centring of the fingers' midpoint (N/m, N·s/m): 1 N at 5 mm.
 const CENTRING_STIFFNESS: f64 = 200.0;
 const CENTRING_DAMPING: f64 = 0.5;
+
+/// A grip margin at or above this predicts that the friction grasp holds.
+pub const PREDICTS_HOLD: f64 = 1.2;
+/// A grip margin below this predicts that it slips; between the two the model's
+/// approximations (the contact's corners, the solver's softness) decide, so
+/// runs there are not compared.
+pub const PREDICTS_SLIP: f64 = 0.8;
+
+/// The grip margin's prediction against the friction simulation over the
+/// comparable runs: friction grasps whose margin is outside
+/// [`PREDICTS_SLIP`]..[`PREDICTS_HOLD`] and whose simulation held (`ok`,
+/// `misplaced`) or lost the object (`slipped`, `dropped`) without saturating.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GripAgreement {
+    /// Runs compared.
+    pub comparable: usize,
+    /// Of them, where the prediction and the simulation agree.
+    pub agree: usize,
+    /// Each disagreement: the grip margin and the simulated run.
+    pub disagreements: Vec<(f64, crate::sim::SimSummary)>,
+}
+
+impl GripAgreement {
+    /// Compare `(grip margin, simulated run)` pairs; `None` when no run is a friction grasp with a margin.
+    pub fn of<'a>(runs: impl IntoIterator<Item = (Option<f64>, &'a crate::sim::SimSummary)>) -> Option<Self> {
+        use crate::planning::GraspModel;
+        use crate::sim::SimStatus;
+        let mut out = GripAgreement::default();
+        let mut any = false;
+        for (margin, s) in runs {
+            let Some(margin) = margin.filter(|_| s.grasp_model == GraspModel::Friction) else { continue };
+            any = true;
+            let held = match s.status {
+                _ if s.saturation_steps > 0 => continue,
+                SimStatus::Ok | SimStatus::Misplaced { .. } => true,
+                SimStatus::Slipped { .. } | SimStatus::Dropped { .. } => false,
+                _ => continue,
+            };
+            let predicted = if margin >= PREDICTS_HOLD {
+                true
+            } else if margin < PREDICTS_SLIP {
+                false
+            } else {
+                continue;
+            };
+            out.comparable += 1;
+            if held == predicted {
+                out.agree += 1;
+            } else {
+                out.disagreements.push((margin, s.clone()));
+            }
+        }
+        any.then_some(out)
+    }
+}

@@ -201,3 +201,26 @@ pub fn files_under(dir: &std::path::Path) -> std::collections::BTreeMap<String, 
     }
     out
 }
+
+/// `scenes/<name>` rewritten into `dir`: its URDF path absolute (or `urdf`), `edit` applied.
+pub fn rewritten_scene(
+    dir: &std::path::Path,
+    name: &str,
+    urdf: Option<&std::path::Path>,
+    edit: impl Fn(String) -> String,
+) -> PathBuf {
+    let text = std::fs::read_to_string(repo(&format!("scenes/{name}"))).unwrap();
+    let text: Vec<String> = text
+        .lines()
+        .map(|l| match l.strip_prefix("urdf = \"../") {
+            Some(rest) => {
+                let default = repo(rest.split('"').next().unwrap());
+                format!("urdf = {:?}", urdf.unwrap_or(&default).display().to_string())
+            }
+            None => l.to_string(),
+        })
+        .collect();
+    let out = dir.join(format!("{}_{name}", dir.read_dir().unwrap().count()));
+    std::fs::write(&out, edit(text.join("\n") + "\n")).unwrap();
+    out
+}
