@@ -18,11 +18,11 @@ use rayon::prelude::*;
 fn ur5_with_hand(t: String, force: f64) -> String {
     t.replace("tool_frame = \"gripper_tcp\"", "tool_frame = \"tool0\"\ntool_offset = { xyz = [0.0, 0.0, 0.15] }")
         .replace(
-        "[gripper]",
-        &format!(
+            "[gripper]",
+            &format!(
             "[gripper]\nmodel = \"friction\"\nforce = {force:?}\nfriction = 0.8\nmass = 0.925\ncom = [0.0, 0.0, -0.09]"
         ),
-    )
+        )
 }
 
 /// Every run of the three tasks: the prediction against the simulation, counted

@@ -226,6 +226,11 @@ fn ties_ideal_nadir_and_knee() {
     assert_eq!(knee(&first, &pareto_ranks(&first)), Some(0));
     assert_eq!(pareto_ranks(&[]), Vec::<usize>::new());
     assert_eq!(knee(&[], &[]), None);
+    // Costs far from zero: distances are from the ideal point (10, 10), range 3. By hand,
+    // (10, 13) and (13, 10) are 1 away, (11.6, 11.6) 2·(1.6/3)² = 0.569: the knee. Measured
+    // from the origin instead, (p + ideal)/range, the ends would win (103.2 against 103.7).
+    let offset: Vec<Point> = [[10.0, 13.0], [11.6, 11.6], [13.0, 10.0]].iter().map(|p| p.to_vec()).collect();
+    assert_eq!(knee(&offset, &pareto_ranks(&offset)), Some(1));
 }
 
 /// Points on a flat part of the front's convex hull are supported: a weighted
