@@ -67,3 +67,50 @@ proptest! {
         prop_assert!((tip - want).norm() <= 1e-14);
     }
 }
+
+/// Why the planar arm misses a pose, against its geometry: a point beyond
+/// L1 + L2 from the shoulder is out of reach (the bound is that sum); a pose
+/// of the arm bent at q2 = 2.0 is reached only with the elbow's limit lifted
+/// (here ±0.5 rad); a point within reach turned about x (a planar arm cannot
+/// tilt) is not found even then; a pose inside the limits is solved.
+#[test]
+fn ik_failures_say_whether_out_of_reach_blocked_by_a_limit_or_not_found() {
+    use postgrasp::kinematics::ik::{reach_bound, solve_pose_or_diagnose, IkDiagnosis, IkSettings};
+    let mut chain = two_link();
+    chain.bodies[1].limit.lower = -0.5;
+    chain.bodies[1].limit.upper = 0.5;
+    let tip = chain.frame_id("tip").unwrap();
+    let mut data = Data::new(&chain);
+    let (origin, reach) = reach_bound(&chain, tip);
+    assert!(origin.norm() < 1e-15 && (reach - (L1 + L2)).abs() < 1e-15, "{origin:?} {reach}");
+    let settings = IkSettings::default();
+    let q0 = [0.1, 0.1];
+    let pose_at = |q: [f64; 2]| {
+        let mut free = two_link();
+        let f = free.frame_id("tip").unwrap();
+        let mut d = Data::new(&free);
+        free.gravity = Vector3::zeros();
+        frame_placement(&free, &mut d, &q, f)
+    };
+    let mut far = pose_at([0.3, 0.0]);
+    far.translation.vector *= 1.1;
+    match solve_pose_or_diagnose(&chain, &mut data, tip, &far, &q0, &q0, &settings) {
+        Err((_, IkDiagnosis::OutOfReach { distance, reach })) => {
+            assert!((distance - 1.1 * (L1 + L2)).abs() < 1e-12 && (reach - (L1 + L2)).abs() < 1e-15);
+        }
+        other => panic!("{other:?}"),
+    }
+    let bent = pose_at([0.3, 2.0]);
+    assert!(matches!(
+        solve_pose_or_diagnose(&chain, &mut data, tip, &bent, &q0, &q0, &settings),
+        Err((_, IkDiagnosis::LimitsBlock))
+    ));
+    let tilted = pose_at([0.3, 0.2]) * nalgebra::Rotation3::from_euler_angles(0.4, 0.0, 0.0);
+    assert!(matches!(
+        solve_pose_or_diagnose(&chain, &mut data, tip, &tilted, &q0, &q0, &settings),
+        Err((_, IkDiagnosis::NotFound))
+    ));
+    let fine = pose_at([-0.7, 0.4]);
+    let s = solve_pose_or_diagnose(&chain, &mut data, tip, &fine, &q0, &q0, &settings).unwrap();
+    assert!((s.q[0] + 0.7).abs() < 1e-6 && (s.q[1] - 0.4).abs() < 1e-6, "{:?}", s.q);
+}

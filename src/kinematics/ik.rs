@@ -239,6 +239,111 @@ pub fn solve_pose_with_restarts(
     best.unwrap_or(closest)
 }
 
+/// Seeds of the second, wider search when the configured restarts miss a pose
+/// ([`solve_pose_or_diagnose`]).
+pub const DIAGNOSTIC_SEEDS: usize = 64;
+
+/// Why a pose was not reached, from [`solve_pose_or_diagnose`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum IkDiagnosis {
+    /// The target is farther from the first joint than the chain can stretch
+    /// (the sum of its joint-to-joint distances and the frame's offset, plus
+    /// every prismatic travel): no posture reaches it.
+    OutOfReach {
+        /// Distance of the target from the first joint's origin (m).
+        distance: f64,
+        /// The chain's reach bound (m).
+        reach: f64,
+    },
+    /// Without joint limits the IK reaches it: the limits block it.
+    LimitsBlock,
+    /// Within reach, limits ignored, and still not found from [`DIAGNOSTIC_SEEDS`] seeds.
+    NotFound,
+}
+
+impl IkDiagnosis {
+    /// In words, for an `ik_failed` reason.
+    #[must_use]
+    pub fn describe(&self) -> String {
+        match self {
+            IkDiagnosis::OutOfReach { distance, reach } => format!(
+                "unreachable: the target is {distance:.3} m from the first joint, beyond the arm's reach of at most {reach:.3} m"
+            ),
+            IkDiagnosis::LimitsBlock => format!(
+                "a joint limit blocks it: the start posture and {DIAGNOSTIC_SEEDS} seeds miss it, and reach it with the limits lifted"
+            ),
+            IkDiagnosis::NotFound => format!(
+                "not found: within reach, but neither the start posture nor {DIAGNOSTIC_SEEDS} seeds converge, even with the limits lifted"
+            ),
+        }
+    }
+}
+
+/// The first joint's origin in the base frame and an upper bound on the
+/// distance from it to `frame` over every posture (triangle inequality along
+/// the chain; prismatic joints add their largest travel).
+#[must_use]
+pub fn reach_bound(chain: &Chain, frame: usize) -> (Vector3<f64>, f64) {
+    let origin = chain.bodies.first().map_or_else(Vector3::zeros, |b| b.parent_from_joint.translation.vector);
+    let mut reach = 0.0;
+    for (i, b) in chain.bodies.iter().enumerate() {
+        if i > 0 {
+            reach += b.parent_from_joint.translation.vector.norm();
+        }
+        if b.is_prismatic() {
+            reach += b.limit.lower.abs().max(b.limit.upper.abs());
+        }
+    }
+    let f = &chain.frames[frame];
+    if f.body.is_some() {
+        reach += f.body_from_frame.translation.vector.norm();
+    }
+    (origin, reach)
+}
+
+/// [`solve_pose_with_restarts`], and when it misses: the target checked
+/// against the chain's reach, then [`DIAGNOSTIC_SEEDS`] seeds (a pose found
+/// there is returned as a solution: the configured restarts had missed a
+/// reachable one), then the same with the joint limits lifted, which tells a
+/// pose that the limits block from one not found.
+pub fn solve_pose_or_diagnose(
+    chain: &Chain,
+    data: &mut Data,
+    frame: usize,
+    target: &Pose,
+    q_init: &[f64],
+    q_rest: &[f64],
+    settings: &IkSettings,
+) -> Result<IkSolution, (IkSolution, IkDiagnosis)> {
+    let first = solve_pose_with_restarts(chain, data, frame, target, q_init, q_rest, settings);
+    if first.converged {
+        return Ok(first);
+    }
+    let (origin, reach) = reach_bound(chain, frame);
+    let distance = (target.translation.vector - origin).norm();
+    if distance > reach {
+        return Err((first, IkDiagnosis::OutOfReach { distance, reach }));
+    }
+    let wide = IkSettings { restarts: settings.restarts.max(DIAGNOSTIC_SEEDS), ..settings.clone() };
+    let second = solve_pose_with_restarts(chain, data, frame, target, q_init, q_rest, &wide);
+    if second.converged {
+        return Ok(second);
+    }
+    let mut free = chain.clone();
+    for b in &mut free.bodies {
+        b.limit.lower = f64::NEG_INFINITY;
+        b.limit.upper = f64::INFINITY;
+    }
+    let mut free_data = Data::new(&free);
+    let unlimited = solve_pose_with_restarts(&free, &mut free_data, frame, target, q_init, q_rest, &wide);
+    let best = if second.position_error + second.orientation_error < first.position_error + first.orientation_error {
+        second
+    } else {
+        first
+    };
+    Err((best, if unlimited.converged { IkDiagnosis::LimitsBlock } else { IkDiagnosis::NotFound }))
+}
+
 /// A desired frame motion at one time: pose, twist and its derivative, LOCAL_WORLD_ALIGNED.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PathPoint {

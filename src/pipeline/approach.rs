@@ -2,7 +2,7 @@
 //! IK from the start posture to the pre-grasp, then the straight descent along
 //! the approach axis by the redundancy-resolution flow.
 
-use crate::kinematics::ik::{follow_path, solve_pose_with_restarts, FlowOptions, JointTrajectory, PathProblem};
+use crate::kinematics::ik::{follow_path, solve_pose_or_diagnose, FlowOptions, JointTrajectory, PathProblem};
 use crate::model::Data;
 use crate::pipeline::setup::Setup;
 use crate::pipeline::status::{IkFailure, PlanFailure};
@@ -51,21 +51,17 @@ impl Setup {
         let mut data = Data::new(&self.chain);
         let ik = &self.scene.ik;
         let target = self.scene.object.base_from_object * grasp.object_from_pregrasp;
-        let pre =
-            solve_pose_with_restarts(&self.chain, &mut data, self.frame, &target, &self.q_start, &self.q_start, ik);
-        if !pre.converged {
-            return Err(PlanFailure::Ik(IkFailure {
-                phase: "pregrasp".into(),
-                waypoint: 0,
-                time: 0.0,
-                position_error: pre.position_error,
-                orientation_error: pre.orientation_error,
-                reason: format!(
-                    "no solution within {} iterations from the start posture and {} other seeds",
-                    ik.max_iterations, ik.restarts
-                ),
-            }));
-        }
+        let pre = solve_pose_or_diagnose(&self.chain, &mut data, self.frame, &target, &self.q_start, &self.q_start, ik)
+            .map_err(|(best, why)| {
+                PlanFailure::Ik(IkFailure {
+                    phase: "pregrasp".into(),
+                    waypoint: 0,
+                    time: 0.0,
+                    position_error: best.position_error,
+                    orientation_error: best.orientation_error,
+                    reason: format!("no solution within {} iterations: {}", ik.max_iterations, why.describe()),
+                })
+            })?;
         let line = self.descent(grasp);
         let times = line.times(rate);
         let problem = PathProblem { frame: self.frame, path: &line, times: &times, q0: &pre.q, q_rest: &self.q_start };
