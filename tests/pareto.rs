@@ -248,6 +248,22 @@ fn points_on_a_flat_part_of_the_hull_are_supported() {
         dented[2][1] += 1e-6 * scale;
         assert!(!supported(&dented, 2), "scale {scale}: margin {}", support_margin(&dented, 2));
     }
+    // Collinear in exact arithmetic, not in binary (0.1 k, 0.7 - 1.3 · 0.1 k, and a
+    // three-objective plane): the rounded margins fall either side of 0, and the points
+    // on the flat part stay supported.
+    let line: Vec<Point> = (0..6).map(|k| vec![0.1 * k as f64, 0.7 - 1.3 * (0.1 * k as f64)]).collect();
+    let plane: Vec<Point> = (0..4)
+        .flat_map(|a| (0..4 - a).map(move |b| (a, b)))
+        .map(|(a, b)| {
+            let (x, y) = (0.1 * a as f64, 0.3 * b as f64 / 3.0);
+            vec![x, y, 0.9 - x - y]
+        })
+        .collect();
+    for front in [&line, &plane] {
+        for i in 0..front.len() {
+            assert!(supported(front, i), "{front:?}, point {i}: margin {:e}", support_margin(front, i));
+        }
+    }
 }
 
 /// The knee scales each objective to its ideal-nadir range before measuring:
