@@ -54,6 +54,9 @@ fn v_max_from_a_closed_form_effective_mass() {
         let unit = Vector6::new(u[0] / n.sqrt(), u[1] / n.sqrt(), u[2] / n.sqrt(), 0.0, 0.0, 0.0);
         let s = waypoint_scalars(&chain, &mut data, &q, &[0.0; 3], &[0.0; 3], frame, &unit);
         let m_e = 1.0 / (0..3).map(|i| unit[i] * unit[i] / diag[i]).sum::<f64>();
+        // No direction (u = 0): a² and m_e are 0, as `tov_a2` and `effective_mass` define them, not 0/0.
+        let none = waypoint_scalars(&chain, &mut data, &q, &[0.0; 3], &[0.0; 3], frame, &Vector6::zeros());
+        assert_eq!((none.tov_a2, none.effective_mass), (0.0, 0.0));
         assert!((s.effective_mass - m_e).abs() < 1e-9 * m_e, "u {u:?}: {} vs {m_e}", s.effective_mass);
         for r in REGIONS.iter().filter(|r| r.transient) {
             let mu = r.mass * m_e / (r.mass + m_e);

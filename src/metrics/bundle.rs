@@ -66,9 +66,10 @@ pub fn waypoint_scalars(
     crba_after_fk(chain, data);
     let lambda_inv = lambda_inverse_after(data);
     rnea_after_fk(chain, data, v, a, true);
-    // The pointwise metrics are for u/|u|; for u itself they scale by 1/|u|².
+    // The pointwise metrics are for u/|u|; for u itself they scale by 1/|u|²
+    // (u = 0: both are 0, as documented, not 0/0).
     let len2 = u.norm_squared();
-    let scale = if (len2 - 1.0).abs() <= 1e-12 { 1.0 } else { len2 };
+    let scale = if len2 == 0.0 || (len2 - 1.0).abs() <= 1e-12 { 1.0 } else { len2 };
     let tov = tov_a2_with(&data.jacobian, u, &mut data.jt, &mut data.col) / scale;
     WaypointScalars {
         pose,
