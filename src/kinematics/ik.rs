@@ -14,6 +14,8 @@
 //!
 //! Errors and twists are LOCAL_WORLD_ALIGNED: `e = [p_d − p; log(R_d Rᵀ)]`.
 
+use std::ops::RangeInclusive;
+
 use nalgebra::{Cholesky, Matrix6, Matrix6xX, Vector3, Vector6};
 
 use crate::kinematics::fk::{placement_after_fk, update_placements};
@@ -202,41 +204,60 @@ pub fn solve_pose_with_restarts(
     q_rest: &[f64],
     settings: &IkSettings,
 ) -> IkSolution {
-    let (max_iterations, restarts) = (settings.max_iterations, settings.restarts);
-    let first = solve_pose(chain, data, frame, target, q_init, q_rest, max_iterations);
-    if first.converged || restarts == 0 {
+    let first = solve_pose(chain, data, frame, target, q_init, q_rest, settings.max_iterations);
+    if first.converged {
         return first;
     }
-    const PRIMES: [usize; 10] = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29];
-    let dist = |q: &[f64]| q.iter().zip(q_rest).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
-    let mut best: Option<IkSolution> = None;
-    let mut closest = first;
-    for k in 1..=restarts {
-        let seed: Vec<f64> = chain
-            .bodies
-            .iter()
-            .enumerate()
-            .map(|(i, b)| {
-                let (lo, hi) = if b.limit.lower.is_finite() && b.limit.upper.is_finite() {
-                    (b.limit.lower, b.limit.upper)
-                } else {
-                    (-std::f64::consts::PI, std::f64::consts::PI)
-                };
-                lo + (hi - lo) * halton(k, PRIMES[i % PRIMES.len()])
-            })
-            .collect();
-        let s = solve_pose(chain, data, frame, target, &seed, q_rest, max_iterations);
-        if s.converged && best.as_ref().is_none_or(|b| dist(&s.q) < dist(&b.q)) {
-            best = Some(s);
-        } else if !s.converged && best.is_none() {
-            let err = |x: &IkSolution| x.position_error + x.orientation_error;
-            if err(&s) < err(&closest) {
-                closest = s;
+    let problem = PoseProblem { chain, frame, target, q_rest, max_iterations: settings.max_iterations };
+    problem.solve_from_seeds(data, 1..=settings.restarts, first)
+}
+
+/// One pose to solve for, from many seeds.
+struct PoseProblem<'a> {
+    chain: &'a Chain,
+    frame: usize,
+    target: &'a Pose,
+    q_rest: &'a [f64],
+    max_iterations: usize,
+}
+
+impl PoseProblem<'_> {
+    /// [`solve_pose`] from the Halton seeds numbered `seeds` over the joint
+    /// ranges, after `closest`, an attempt that did not converge: the
+    /// converged solution closest to `q_rest`, else the attempt with the
+    /// smallest remaining error.
+    fn solve_from_seeds(&self, data: &mut Data, seeds: RangeInclusive<usize>, mut closest: IkSolution) -> IkSolution {
+        const PRIMES: [usize; 10] = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29];
+        let dist = |q: &[f64]| q.iter().zip(self.q_rest).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
+        let mut best: Option<IkSolution> = None;
+        for k in seeds {
+            let seed: Vec<f64> = self
+                .chain
+                .bodies
+                .iter()
+                .enumerate()
+                .map(|(i, b)| {
+                    let (lo, hi) = if b.limit.lower.is_finite() && b.limit.upper.is_finite() {
+                        (b.limit.lower, b.limit.upper)
+                    } else {
+                        (-std::f64::consts::PI, std::f64::consts::PI)
+                    };
+                    lo + (hi - lo) * halton(k, PRIMES[i % PRIMES.len()])
+                })
+                .collect();
+            let s = solve_pose(self.chain, data, self.frame, self.target, &seed, self.q_rest, self.max_iterations);
+            if s.converged && best.as_ref().is_none_or(|b| dist(&s.q) < dist(&b.q)) {
+                best = Some(s);
+            } else if !s.converged && best.is_none() {
+                let err = |x: &IkSolution| x.position_error + x.orientation_error;
+                if err(&s) < err(&closest) {
+                    closest = s;
+                }
             }
         }
+        // None converged: report the attempt that came closest.
+        best.unwrap_or(closest)
     }
-    // None converged: report the attempt that came closest.
-    best.unwrap_or(closest)
 }
 
 /// Seeds of the second, wider search when the configured restarts miss a pose
@@ -315,19 +336,20 @@ pub fn solve_pose_or_diagnose(
     q_rest: &[f64],
     settings: &IkSettings,
 ) -> Result<IkSolution, (IkSolution, IkDiagnosis)> {
-    let first = solve_pose_with_restarts(chain, data, frame, target, q_init, q_rest, settings);
-    if first.converged {
-        return Ok(first);
+    let configured = solve_pose_with_restarts(chain, data, frame, target, q_init, q_rest, settings);
+    if configured.converged {
+        return Ok(configured);
     }
     let (origin, reach) = reach_bound(chain, frame);
     let distance = (target.translation.vector - origin).norm();
     if distance > reach {
-        return Err((first, IkDiagnosis::OutOfReach { distance, reach }));
+        return Err((configured, IkDiagnosis::OutOfReach { distance, reach }));
     }
-    let wide = IkSettings { restarts: settings.restarts.max(DIAGNOSTIC_SEEDS), ..settings.clone() };
-    let second = solve_pose_with_restarts(chain, data, frame, target, q_init, q_rest, &wide);
-    if second.converged {
-        return Ok(second);
+    // The seeds after the configured ones, up to DIAGNOSTIC_SEEDS.
+    let problem = PoseProblem { chain, frame, target, q_rest, max_iterations: settings.max_iterations };
+    let wide = problem.solve_from_seeds(data, settings.restarts + 1..=DIAGNOSTIC_SEEDS, configured);
+    if wide.converged {
+        return Ok(wide);
     }
     let mut free = chain.clone();
     for b in &mut free.bodies {
@@ -335,13 +357,9 @@ pub fn solve_pose_or_diagnose(
         b.limit.upper = f64::INFINITY;
     }
     let mut free_data = Data::new(&free);
-    let unlimited = solve_pose_with_restarts(&free, &mut free_data, frame, target, q_init, q_rest, &wide);
-    let best = if second.position_error + second.orientation_error < first.position_error + first.orientation_error {
-        second
-    } else {
-        first
-    };
-    Err((best, if unlimited.converged { IkDiagnosis::LimitsBlock } else { IkDiagnosis::NotFound }))
+    let all_seeds = IkSettings { restarts: settings.restarts.max(DIAGNOSTIC_SEEDS), ..settings.clone() };
+    let unlimited = solve_pose_with_restarts(&free, &mut free_data, frame, target, q_init, q_rest, &all_seeds);
+    Err((wide, if unlimited.converged { IkDiagnosis::LimitsBlock } else { IkDiagnosis::NotFound }))
 }
 
 /// A desired frame motion at one time: pose, twist and its derivative, LOCAL_WORLD_ALIGNED.
