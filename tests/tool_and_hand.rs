@@ -63,10 +63,27 @@ fn a_tool_offset_equals_the_same_frame_written_into_the_urdf() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let mcap = std::fs::read(out.join("task1_g05.mcap")).unwrap();
-    let needle = b"wrist_3_link";
-    let tcp = mcap.windows(3).filter(|w| w == b"tcp").count();
-    assert!(tcp > 0 && mcap.windows(needle.len()).any(|w| w == needle), "no tcp frame in /tf");
+    // In its /tf the offset frame hangs below the URDF's wrist_3_link where the URDF's own
+    // fixed links put gripper_tcp (wrist_3_link -> tool0 -> gripper_tcp), to 1e-9.
+    use foxglove::Decode;
+    let bytes = std::fs::read(out.join("task1_g05.mcap")).unwrap();
+    let m = mcap::MessageStream::new(&bytes).unwrap().map(Result::unwrap).find(|m| m.channel.topic == "/tf").unwrap();
+    let tf = foxglove::messages::FrameTransforms::decode(&m.data[..]).unwrap();
+    let find =
+        |child: &str| tf.transforms.iter().find(|t| t.child_frame_id == child).unwrap_or_else(|| panic!("no {child}"));
+    let pose = |t: &foxglove::messages::FrameTransform| {
+        let (p, q) = (t.translation.as_ref().unwrap(), t.rotation.as_ref().unwrap());
+        nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::new(p.x, p.y, p.z),
+            nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z)),
+        )
+    };
+    let (tcp, tool0, gripper_tcp) = (find("tcp"), find("tool0"), find("gripper_tcp"));
+    assert_eq!((tcp.parent_frame_id.as_str(), tool0.parent_frame_id.as_str()), ("wrist_3_link", "wrist_3_link"));
+    assert_eq!(gripper_tcp.parent_frame_id, "tool0");
+    let (got, want) = (pose(tcp), pose(tool0) * pose(gripper_tcp));
+    assert!((got.translation.vector - want.translation.vector).norm() < 1e-9, "{got:?} vs {want:?}");
+    assert!(got.rotation.angle_to(&want.rotation) < 1e-9, "{got:?} vs {want:?}");
 }
 
 /// `dynamics --tool-offset` at the Panda's hand equals `--frame panda_hand_tcp`,
