@@ -8,15 +8,13 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use postgrasp::commands::robust::{prepare, RobustRequest};
 use postgrasp::metrics::selection::Objective;
-use postgrasp::pipeline::robust::{evaluate_units, Feasibility};
+use postgrasp::pipeline::robust::Feasibility;
+use postgrasp::study::{RobustRequest, Robustness, RunSet, Study};
 
 fn bench(c: &mut Criterion) {
     let request = RobustRequest {
-        scene: None,
-        tasks: vec![],
-        grasps: "paper".into(),
+        runs: RunSet { grasps: "paper".into(), ..RunSet::default() },
         samples: 256,
         seed: 1,
         vary: "object.position=0.02,object.yaw_deg=5,object.mass=0.2,task.duration=0.2".into(),
@@ -25,24 +23,15 @@ fn bench(c: &mut Criterion) {
         feasibility: Feasibility::Filter,
         integrator: None,
         claims: None,
-        allow_large: false,
     };
-    let study = prepare(&request).unwrap();
+    let study = Robustness::prepare(&request).unwrap();
     let all: Vec<usize> = (0..study.units().len()).collect();
     let mut g = c.benchmark_group("robust");
     g.sample_size(10);
     g.bench_function("paper_10_grasps_3_tasks_256_samples", |b| {
         b.iter(|| {
-            let r = evaluate_units(
-                study.setup(),
-                study.tasks(),
-                study.grasps(),
-                study.units(),
-                &all,
-                Feasibility::Filter,
-                &|| {},
-            )
-            .unwrap();
+            // The units write nothing: the output folder is not used.
+            let r = study.evaluate(&all, std::path::Path::new("."), &|| {}).unwrap();
             black_box(r.len())
         })
     });

@@ -10,11 +10,10 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
-use crate::commands::dynamics::{ChainSpec, DynamicsOptions, PayloadBox};
-use crate::error::{BadInput, Interrupted};
+use crate::error::{BadInput, Failure};
 use crate::metrics::selection::Norm;
-use crate::pipeline::InputSpec;
 use crate::planning::{GraspSelection, Limits};
+use crate::study::{ChainSpec, DynamicsOptions, GateSource, PayloadBox, RunSet};
 
 /// The command line.
 #[derive(Parser, Debug)]
@@ -120,7 +119,7 @@ pub struct RobustArgs {
     out: PathBuf,
     /// Run only the K-th of N slices of the work (K from 1) and write a shard file for `merge`.
     #[arg(long)]
-    shard: Option<crate::pipeline::shard::Shard>,
+    shard: Option<crate::study::Shard>,
     /// Print nothing but errors.
     #[arg(long)]
     quiet: bool,
@@ -234,10 +233,10 @@ pub struct CheckArgs {
 }
 
 impl CheckArgs {
-    fn source(self) -> Option<crate::commands::GateSource> {
+    fn source(self) -> Option<GateSource> {
         match (self.check, self.checks) {
-            (_, Some(p)) => Some(crate::commands::GateSource::File(p)),
-            (true, None) => Some(crate::commands::GateSource::Scene),
+            (_, Some(p)) => Some(GateSource::File(p)),
+            (true, None) => Some(GateSource::Scene),
             (false, None) => None,
         }
     }
@@ -334,7 +333,7 @@ pub struct ParetoArgs {
     out: PathBuf,
     /// Evaluate only the K-th of N slices of the candidates (K from 1) and write a shard file for `merge`.
     #[arg(long)]
-    shard: Option<crate::pipeline::shard::Shard>,
+    shard: Option<crate::study::Shard>,
     /// Print nothing but errors.
     #[arg(long)]
     quiet: bool,
@@ -395,7 +394,7 @@ pub struct SweepArgs {
     grasp_model: Option<crate::planning::GraspModel>,
     /// Run only the K-th of N slices of the (task, grasp) runs (K from 1) and write a shard file for `merge`.
     #[arg(long)]
-    shard: Option<crate::pipeline::shard::Shard>,
+    shard: Option<crate::study::Shard>,
     #[command(flatten)]
     gates: CheckArgs,
 }
@@ -528,38 +527,32 @@ impl DynamicsArgs {
 }
 
 impl RunSelection {
-    fn spec(self) -> InputSpec {
-        InputSpec {
+    fn runs(self, grasp_model: Option<crate::planning::GraspModel>) -> RunSet {
+        RunSet {
             scene: self.scene,
             tasks: self.tasks,
-            grasps: self.grasps,
+            grasps: self.grasps.to_string(),
             gravity: self.gravity.map(on),
-            grasp_model: None,
-            limits: self.large.limits(),
+            grasp_model,
+            allow_large: self.large.allow_large,
         }
     }
 }
 
-fn execute(cli: Cli) -> anyhow::Result<()> {
-    use crate::commands::*;
+fn execute(cli: Cli) -> Result<(), Failure> {
+    use crate::commands;
+    use crate::study::{EvaluateRequest, ParetoRequest, RobustRequest, SimOutputs, SimulateRequest, SweepRequest};
     match cli.command {
-        Command::Dynamics(a) => {
-            let opts = a.options()?;
-            let rows = dynamics::run(&opts)?;
-            eprintln!("postgrasp dynamics: {rows} rows -> {}", opts.output.display());
-        }
-        Command::Evaluate(a) => evaluate::run(&evaluate::EvaluateOptions {
-            inputs: a.runs.spec(),
-            out: a.out,
-            norm: match a.norm {
+        Command::Dynamics(a) => commands::dynamics(&a.options()?),
+        Command::Evaluate(a) => {
+            let norm = match a.norm {
                 NormArg::Integral => Norm::Integral,
                 NormArg::L2 => Norm::L2,
-            },
-            quiet: a.quiet,
-            json: a.format == Format::Json,
-            check: a.gates.source(),
-        })?,
-        Command::Reach(a) => reach::run(&reach::ReachOptions {
+            };
+            let request = EvaluateRequest { runs: a.runs.runs(None), norm, json: a.format == Format::Json };
+            commands::evaluate(&request, &a.out, a.quiet, a.gates.source().as_ref())
+        }
+        Command::Reach(a) => commands::reach(&crate::study::ReachOptions {
             scene: a.scene,
             tasks: a.tasks,
             span: a.span,
@@ -567,41 +560,52 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             margin: a.margin,
             quiet: a.quiet,
             limits: a.large.limits(),
-        })?,
-        Command::Pareto(a) => pareto::run(&pareto::ParetoOptions {
-            request: pareto::ParetoRequest {
+        }),
+        Command::Pareto(a) => {
+            let runs = RunSet {
                 scene: a.scene,
-                task: a.task,
+                tasks: vec![a.task],
                 grasps: a.grasps.to_string(),
+                gravity: a.gravity.map(on),
+                grasp_model: None,
+                allow_large: a.large.allow_large,
+            };
+            let request = ParetoRequest {
+                runs,
                 objectives: a.objectives.0,
                 weights: a.weights.map(|w| w.0),
-                gravity: a.gravity.map(on),
                 integrator: a.integrator,
-                allow_large: a.large.allow_large,
-            },
-            out: a.out,
-            quiet: a.quiet,
-            shard: a.shard,
-        })?,
-        Command::Simulate(a) => simulate::run(&simulate::SimulateOptions {
-            scene: a.scene,
-            task: a.task,
-            grasps: match (a.grasp, a.grasps) {
+            };
+            commands::pareto(&request, &a.out, a.quiet, a.shard)
+        }
+        Command::Simulate(a) => {
+            let grasps = match (a.grasp, a.grasps) {
                 (Some(n), _) => GraspSelection::scene_numbers(&[n]),
                 (None, Some(g)) => g,
                 (None, None) => GraspSelection::scene(),
-            },
-            out: a.out,
-            record: !a.no_record,
-            step_logs: a.step_logs,
-            grasp_model: a.grasp_model,
-            limits: a.large.limits(),
-        })?,
-        Command::Robust(a) => robust::run(&robust::RobustOptions {
-            request: robust::RobustRequest {
+            };
+            let runs = RunSet {
+                scene: a.scene,
+                tasks: vec![a.task],
+                grasps: grasps.to_string(),
+                gravity: None,
+                grasp_model: a.grasp_model,
+                allow_large: a.large.allow_large,
+            };
+            let outputs = SimOutputs { record: !a.no_record, step_logs: a.step_logs };
+            commands::simulate(&SimulateRequest { runs, outputs }, &a.out)
+        }
+        Command::Robust(a) => {
+            let runs = RunSet {
                 scene: a.scene,
                 tasks: a.tasks,
                 grasps: a.grasps.to_string(),
+                gravity: None,
+                grasp_model: None,
+                allow_large: a.large.allow_large,
+            };
+            let request = RobustRequest {
+                runs,
                 samples: a.samples,
                 seed: a.seed,
                 vary: a.vary,
@@ -613,59 +617,24 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
                 },
                 integrator: a.integrator,
                 claims: a.claims,
-                allow_large: a.large.allow_large,
-            },
-            out: a.out,
-            quiet: a.quiet,
-            shard: a.shard,
-        })?,
-        Command::Merge(a) => merge::run(&a.shards, &a.out, a.quiet)?,
+            };
+            commands::robust(&request, &a.out, a.quiet, a.shard)
+        }
+        Command::Merge(a) => commands::merge(&a.shards, &a.out, a.quiet),
         Command::Sweep(a) => {
-            let spec = a.runs.spec();
-            sweep::run(&sweep::SweepOptions {
-                request: sweep::SweepRequest {
-                    scene: spec.scene,
-                    tasks: spec.tasks,
-                    grasps: spec.grasps.to_string(),
-                    gravity: spec.gravity,
-                    grasp_model: a.grasp_model,
-                    allow_large: spec.limits.allow_large,
-                    record: !a.no_record,
-                    step_logs: a.step_logs,
-                },
-                out: a.out,
-                quiet: a.quiet,
-                shard: a.shard,
-                check: a.gates.source(),
-            })?
+            let outputs = SimOutputs { record: !a.no_record, step_logs: a.step_logs };
+            let request = SweepRequest { runs: a.runs.runs(a.grasp_model), outputs };
+            commands::sweep(&request, &a.out, a.quiet, a.shard, a.gates.source().as_ref())
         }
     }
-    Ok(())
 }
 
 /// Set by the panic hook when a `print!` met a closed stdout.
 static STDOUT_CLOSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
 /// Whether an error is a write to a closed pipe.
-fn broken_pipe(e: &anyhow::Error) -> bool {
-    e.chain().any(|c| c.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe))
-}
-
-/// Exit code for an error: 130 when interrupted, 2 when the user's input is at fault, else 1.
-fn exit_code(e: &anyhow::Error) -> i32 {
-    let stopped = |c: &(dyn std::error::Error + 'static)| {
-        c.is::<Interrupted>()
-            || matches!(c.downcast_ref::<crate::error::Error>(), Some(crate::error::Error::Interrupted))
-    };
-    if e.chain().any(stopped) {
-        return 130;
-    }
-    let input = e.chain().any(|c| c.is::<BadInput>() || c.is::<crate::error::Error>());
-    if input {
-        2
-    } else {
-        1
-    }
+fn broken_pipe(e: &Failure) -> bool {
+    matches!(e, Failure::Write(w) if w.error.kind() == std::io::ErrorKind::BrokenPipe)
 }
 
 /// Run the CLI; returns the process exit code. Panics are caught and reported
@@ -702,10 +671,12 @@ pub fn main() -> i32 {
         Err(_) if STDOUT_CLOSED.load(std::sync::atomic::Ordering::SeqCst) => 0,
         Ok(Err(e)) => {
             eprintln!("postgrasp: error: {e}");
-            for cause in e.chain().skip(1) {
-                eprintln!("  caused by: {cause}");
+            let mut cause = std::error::Error::source(&e);
+            while let Some(c) = cause {
+                eprintln!("  caused by: {c}");
+                cause = c.source();
             }
-            exit_code(&e)
+            e.exit_code()
         }
         Err(_) => 1,
     }

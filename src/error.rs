@@ -152,3 +152,68 @@ pub struct Interrupted(pub String);
 #[derive(Debug, thiserror::Error)]
 #[error("{0}")]
 pub struct GatesFailed(pub String);
+
+/// Error writing an output file; names the file.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write {path}: {error}")]
+pub struct WriteError {
+    /// The file's final path.
+    pub path: PathBuf,
+    /// What went wrong.
+    pub error: std::io::Error,
+}
+
+/// Errors writing a recording; names the file.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot write recording {path}: {message}")]
+pub struct RecordError {
+    /// The recording's final path.
+    pub path: String,
+    /// What went wrong.
+    pub message: String,
+}
+
+/// Why a study ([`crate::study`]) or a command stopped: one of the library's
+/// errors, kept whole, so that the binary takes its exit code from the kind
+/// (2 for bad input, 130 when interrupted, 1 otherwise).
+#[derive(Debug, thiserror::Error)]
+pub enum Failure {
+    /// A file's content, or the analytic core on it.
+    #[error(transparent)]
+    Input(#[from] Error),
+    /// What the user asked for.
+    #[error(transparent)]
+    Request(#[from] BadInput),
+    /// An output file could not be written.
+    #[error(transparent)]
+    Write(#[from] WriteError),
+    /// A recording could not be written.
+    #[error(transparent)]
+    Recording(#[from] RecordError),
+    /// Ctrl-C or SIGTERM; the message says what was written.
+    #[error(transparent)]
+    Stopped(#[from] Interrupted),
+    /// A `--check` gate failed.
+    #[error(transparent)]
+    Gates(#[from] GatesFailed),
+    /// Something that is not the input's fault: a figure that cannot be
+    /// drawn, a record that cannot be encoded.
+    #[error("{0}")]
+    Internal(String),
+}
+
+impl Failure {
+    /// The process exit code for it: 130 when interrupted, 2 when the user's
+    /// input is at fault, else 1.
+    #[must_use]
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Failure::Stopped(_) | Failure::Input(Error::Interrupted) => 130,
+            Failure::Input(_) | Failure::Request(_) => 2,
+            Failure::Write(_) | Failure::Recording(_) | Failure::Gates(_) | Failure::Internal(_) => 1,
+        }
+    }
+}
+
+/// `Result` of a study or command.
+pub type StudyResult<T> = std::result::Result<T, Failure>;

@@ -56,3 +56,10 @@ pub fn check_input_file(path: &Path, max_bytes: u64, allow_large: bool) -> Resul
     regular_file_len(path, max_bytes, allow_large)
         .map_err(|e| BadInput(format!("{}: cannot read: {e}", path.display())))
 }
+
+/// 64-bit FNV-1a of some bytes: the digest of an input file's text that shard
+/// files carry (a change detector, not a cryptographic hash).
+#[must_use]
+pub fn digest(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3))
+}

@@ -16,6 +16,8 @@
 //! - [`pipeline`]: one analytic run, the feasibility filter, the task x grasp sweep;
 //! - [`sim`]: one simulated pick and place in the engine;
 //! - [`record`] (MCAP) and [`export`] (CSV, JSON, Markdown, figures);
+//! - [`study`]: the studies (evaluate, sweep, simulate, pareto, robust) in one
+//!   shape, their shards and merge;
 //! - [`commands`] (one thin function per subcommand) and [`cli`] (clap).
 //!
 //! See ARCHITECTURE.md for the codemap, the invariants and the conventions.
@@ -40,6 +42,7 @@ pub mod planning;
 pub mod record;
 pub mod sim;
 pub mod spatial;
+pub mod study;
 
 pub use error::{Error, Result};
 pub use model::Data;

@@ -11,17 +11,7 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use crate::error::BadInput;
-
-/// Error writing an output file; names the file.
-#[derive(Debug, thiserror::Error)]
-#[error("cannot write {path}: {error}")]
-pub struct WriteError {
-    /// The file's final path.
-    pub path: PathBuf,
-    /// What went wrong.
-    pub error: std::io::Error,
-}
+use crate::error::{BadInput, WriteError};
 
 /// `<path>.<pid>.tmp`: where this process writes a file before it is renamed into place.
 #[must_use]

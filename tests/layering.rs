@@ -148,10 +148,13 @@ fn circles(g: &Graph) -> Vec<Vec<String>> {
 fn the_documented_layering_is_the_code_s() {
     let code = code_graph();
     assert!(code.len() > 10, "{} modules read", code.len());
-    assert!(code["commands"].contains("pipeline"), "the reader misses plain `use crate::` lines");
+    assert!(code["study"].contains("pipeline"), "the reader misses plain `use crate::` lines");
     assert_eq!(documented_graph(), code, "ARCHITECTURE.md's imports block differs from the code's imports");
     assert!(!code["planning"].contains("pipeline"), "planning imports pipeline");
     assert!(!code["export"].contains("commands"), "export imports commands");
+    assert!(!code["export"].contains("study"), "export imports study");
+    let thin: BTreeSet<String> = ["error", "study"].map(String::from).into();
+    assert_eq!(code["commands"], thin, "commands are thin: they call a study and nothing else");
     assert_eq!(circles(&code), Vec::<Vec<String>>::new(), "modules that import each other in a circle");
 }
 

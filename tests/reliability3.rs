@@ -268,7 +268,7 @@ fn merge_refuses_every_bit_flip_of_a_shard() {
         bad[offset] ^= 1 << bit;
         let path = d.join("flipped.bin");
         std::fs::write(&path, &bad).unwrap();
-        let err = postgrasp::pipeline::shard::read_verified(&path).unwrap_err().to_string();
+        let err = postgrasp::study::read_verified(&path).unwrap_err().to_string();
         assert!(err.contains("SHA-256"), "flip at byte {offset}: {err}");
         flips += 1;
         if i % 400 == 0 {

@@ -14,6 +14,7 @@ use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use postgrasp::error::Failure;
 use postgrasp::kinematics::ik::Integrator;
 use postgrasp::metrics::selection::{Norm, Objective};
 use postgrasp::pipeline::setup::resolve_grasps;
@@ -21,6 +22,7 @@ use postgrasp::pipeline::sweep::outcomes;
 use postgrasp::pipeline::{evaluate_run_with, interrupt, Detail, Inputs, Setup};
 use postgrasp::planning::{defaults, GraspSelection, Limits, Scene as RScene, Task as RTask};
 use postgrasp::spatial::Pose;
+use postgrasp::study::{self, Comparison, Console, Robustness, RunSet, Simulation, Study};
 use rayon::prelude::*;
 
 pyo3::create_exception!(
@@ -30,29 +32,26 @@ pyo3::create_exception!(
     "Bad input: the file, field or value is named in the message."
 );
 
-/// Map a library or command error as the CLI does: interrupted → KeyboardInterrupt,
+/// Map a library or study error as the CLI does: interrupted → KeyboardInterrupt,
 /// bad input → InputError, anything else → RuntimeError.
-fn to_py(e: anyhow::Error) -> PyErr {
-    let stopped = e.chain().any(|c| {
-        c.is::<postgrasp::error::Interrupted>()
-            || matches!(c.downcast_ref::<postgrasp::Error>(), Some(postgrasp::Error::Interrupted))
-    });
-    if stopped {
-        return PyKeyboardInterrupt::new_err("postgrasp: interrupted");
+fn to_py(e: Failure) -> PyErr {
+    let mut msg = e.to_string();
+    let mut cause = std::error::Error::source(&e);
+    while let Some(c) = cause {
+        msg.push_str(&format!(": {c}"));
+        cause = c.source();
     }
-    let input = e.chain().any(|c| c.is::<postgrasp::error::BadInput>() || c.is::<postgrasp::Error>());
-    let msg = format!("{e:#}");
-    if input {
-        InputError::new_err(msg)
-    } else {
-        PyRuntimeError::new_err(msg)
+    match e.exit_code() {
+        130 => PyKeyboardInterrupt::new_err("postgrasp: interrupted"),
+        2 => InputError::new_err(msg),
+        _ => PyRuntimeError::new_err(msg),
     }
 }
 
 /// Run `work` off the GIL on a scoped thread; poll Python's signals while it
 /// runs. On a signal (KeyboardInterrupt), ask the pipeline to stop, wait for
 /// the thread and raise. The stop flag is cleared before and after.
-fn run_detached<T: Send>(py: Python<'_>, work: impl FnOnce() -> anyhow::Result<T> + Send) -> PyResult<T> {
+fn run_detached<T: Send>(py: Python<'_>, work: impl FnOnce() -> Result<T, Failure> + Send) -> PyResult<T> {
     interrupt::reset();
     let out = std::thread::scope(|s| {
         let (done, wait) = std::sync::mpsc::channel();
@@ -534,9 +533,8 @@ fn objectives_arg(objectives: Option<Vec<String>>) -> PyResult<Vec<Objective>> {
         .map_err(|e| InputError::new_err(format!("objectives: {e}")))
 }
 
-fn json_to_py(py: Python<'_>, path: &std::path::Path) -> PyResult<Py<PyAny>> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| PyRuntimeError::new_err(format!("{}: {e}", path.display())))?;
+fn value_to_py<T: serde::Serialize>(py: Python<'_>, value: &T) -> PyResult<Py<PyAny>> {
+    let text = serde_json::to_string(value).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     let json = py.import("json")?;
     Ok(json.call_method1("loads", (text,))?.unbind())
 }
@@ -556,23 +554,18 @@ fn pareto(
     labels: Option<Vec<String>>,
 ) -> PyResult<Py<PyAny>> {
     let dir = tempfile::tempdir().map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-    let opts = postgrasp::commands::pareto::ParetoOptions {
-        request: postgrasp::commands::pareto::ParetoRequest {
-            scene: scene_file(scene, "pareto")?,
-            task: task_file(task, dir.path())?,
-            grasps: grasps_arg(grasps, labels, dir.path())?,
-            objectives: objectives_arg(objectives)?,
-            weights,
-            gravity: scene.gravity,
-            integrator: None,
-            allow_large: false,
-        },
-        out: dir.path().join("out"),
-        quiet: true,
-        shard: None,
+    let runs = RunSet {
+        scene: scene_file(scene, "pareto")?,
+        tasks: vec![task_file(task, dir.path())?],
+        grasps: grasps_arg(grasps, labels, dir.path())?,
+        gravity: scene.gravity,
+        grasp_model: None,
+        allow_large: false,
     };
-    run_detached(py, || postgrasp::commands::pareto::run(&opts))?;
-    json_to_py(py, &dir.path().join(format!("out/report/pareto_{}.json", task.inner.name)))
+    let request = study::ParetoRequest { runs, objectives: objectives_arg(objectives)?, weights, integrator: None };
+    let out = dir.path().join("out");
+    let report = run_detached(py, || study::run(&Comparison::prepare(&request)?, &out, None, &Console::new(true)))?;
+    value_to_py(py, &report)
 }
 
 /// Every grasp on `samples` variants of an uncertain scene (`vary` as for
@@ -592,27 +585,29 @@ fn robust(
     weights: Option<Vec<f64>>,
 ) -> PyResult<Py<PyAny>> {
     let dir = tempfile::tempdir().map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-    let opts = postgrasp::commands::robust::RobustOptions {
-        request: postgrasp::commands::robust::RobustRequest {
-            scene: scene_file(scene, "robust")?,
-            tasks: vec![task_file(task, dir.path())?],
-            grasps: grasps_arg(grasps, None, dir.path())?,
-            samples,
-            seed,
-            vary,
-            objectives: objectives_arg(objectives)?,
-            weights,
-            feasibility: postgrasp::pipeline::robust::Feasibility::Filter,
-            integrator: None,
-            claims: None,
-            allow_large: false,
-        },
-        out: dir.path().join("out"),
-        quiet: true,
-        shard: None,
+    let runs = RunSet {
+        scene: scene_file(scene, "robust")?,
+        tasks: vec![task_file(task, dir.path())?],
+        grasps: grasps_arg(grasps, None, dir.path())?,
+        gravity: None,
+        grasp_model: None,
+        allow_large: false,
     };
-    run_detached(py, || postgrasp::commands::robust::run(&opts))?;
-    json_to_py(py, &dir.path().join(format!("out/report/robust_{}.json", task.inner.name)))
+    let request = study::RobustRequest {
+        runs,
+        samples,
+        seed,
+        vary,
+        objectives: objectives_arg(objectives)?,
+        weights,
+        feasibility: postgrasp::pipeline::robust::Feasibility::Filter,
+        integrator: None,
+        claims: None,
+    };
+    let out = dir.path().join("out");
+    let reports = run_detached(py, || study::run(&Robustness::prepare(&request)?, &out, None, &Console::new(true)))?;
+    // One task: its report.
+    value_to_py(py, &reports.and_then(|r| r.into_iter().next()))
 }
 
 /// One grasp simulated in rapier with computed-torque control: the
@@ -639,19 +634,18 @@ fn simulate(
         .map(|m| m.parse().map_err(|e: String| InputError::new_err(format!("grasp_model: {e}"))))
         .transpose()?;
     let target = out.clone().unwrap_or_else(|| dir.path().join("out"));
-    let opts = postgrasp::commands::simulate::SimulateOptions {
+    let runs = RunSet {
         scene: scene_file(scene, "simulate")?,
-        task: task_file(task, dir.path())?,
-        grasps: selection,
-        out: target,
-        record: out.is_some(),
-        step_logs: false,
+        tasks: vec![task_file(task, dir.path())?],
+        grasps: selection.to_string(),
+        gravity: None,
         grasp_model,
-        limits: Limits::default(),
+        allow_large: false,
     };
-    let (summary, _) = run_detached(py, || postgrasp::commands::simulate::simulate_one(&opts))?;
-    let text = serde_json::to_string(&summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-    Ok(py.import("json")?.call_method1("loads", (text,))?.unbind())
+    let request =
+        study::SimulateRequest { runs, outputs: study::SimOutputs { record: out.is_some(), step_logs: false } };
+    let done = run_detached(py, || study::run(&Simulation::prepare(&request)?, &target, None, &Console::new(true)))?;
+    value_to_py(py, &done.map(|(summary, _)| summary))
 }
 
 /// The analytic core of any serial arm on arrays of joint states: `q`, `v`,

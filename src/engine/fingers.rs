@@ -22,7 +22,7 @@ use rapier3d_f64::prelude::*;
 use rapier3d_f64::utils::OrthonormalBasis;
 
 use crate::engine::convert::{mat_to_glam, pose_to_glam, vec_from_glam, vec_to_glam};
-use crate::engine::world::SimWorld;
+use crate::engine::world::{Finger, SimWorld, OBJECT, PADS};
 use crate::spatial::Pose;
 
 /// The simulated fingers of a friction grasp.
@@ -50,13 +50,6 @@ pub struct FingerSpec {
     pub solver_iterations: usize,
 }
 
-/// One simulated finger.
-#[derive(Clone, Debug)]
-pub(crate) struct Finger {
-    pub(crate) handle: RigidBodyHandle,
-    pub(crate) collider: ColliderHandle,
-}
-
 /// What one pad does to the object at a step (base frame).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PadForce {
@@ -79,11 +72,6 @@ impl PadForce {
         self.direction * self.normal + self.tangential
     }
 }
-
-/// Collision groups: pads touch only the object; the table does not see the pads.
-pub(crate) const PADS: Group = Group::GROUP_1;
-pub(crate) const OBJECT: Group = Group::GROUP_2;
-pub(crate) const TABLE: Group = Group::GROUP_3;
 
 impl SimWorld {
     /// Add the two fingers to the arm's multibody, open at `spec.open`.

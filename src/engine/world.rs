@@ -54,6 +54,18 @@ pub struct Props {
     pub fingers: Option<crate::engine::FingerSpec>,
 }
 
+/// One simulated finger.
+#[derive(Clone, Debug)]
+pub(crate) struct Finger {
+    pub(crate) handle: RigidBodyHandle,
+    pub(crate) collider: ColliderHandle,
+}
+
+/// Collision groups: pads touch only the object; the table does not see the pads.
+pub(crate) const PADS: Group = Group::GROUP_1;
+pub(crate) const OBJECT: Group = Group::GROUP_2;
+pub(crate) const TABLE: Group = Group::GROUP_3;
+
 /// The rapier world of one simulated run.
 pub struct SimWorld {
     /// rapier's bodies, colliders, joints and pipeline.
@@ -70,7 +82,7 @@ pub struct SimWorld {
     object: Option<RigidBodyHandle>,
     pub(crate) object_collider: Option<ColliderHandle>,
     /// The simulated fingers (friction grasp), their sliding axes and CoMs in their body frames.
-    pub(crate) fingers: Vec<crate::engine::fingers::Finger>,
+    pub(crate) fingers: Vec<Finger>,
     pub(crate) finger_axes: Vec<Vector>,
     pub(crate) finger_coms: Vec<Vector3<f64>>,
     /// The arm body carrying the fingers.
@@ -169,8 +181,8 @@ impl SimWorld {
             let table = ColliderBuilder::cuboid(p.table_size.x / 2.0, p.table_size.y / 2.0, p.table_size.z / 2.0)
                 .translation(vec_to_glam(&p.table_position))
                 .friction(opts.friction)
-                .collision_groups(groups(crate::engine::fingers::TABLE))
-                .solver_groups(groups(crate::engine::fingers::TABLE))
+                .collision_groups(groups(TABLE))
+                .solver_groups(groups(TABLE))
                 .build();
             sim.world.colliders.insert(table);
             sim.object_mprops =
@@ -187,8 +199,8 @@ impl SimWorld {
             let c = ColliderBuilder::cuboid(p.object_size.x / 2.0, p.object_size.y / 2.0, p.object_size.z / 2.0)
                 .density(0.0)
                 .friction(friction)
-                .collision_groups(groups(crate::engine::fingers::OBJECT))
-                .solver_groups(groups(crate::engine::fingers::OBJECT))
+                .collision_groups(groups(OBJECT))
+                .solver_groups(groups(OBJECT))
                 .build();
             sim.object_collider = Some(sim.world.colliders.insert_with_parent(c, h, &mut sim.world.bodies));
             sim.object = Some(h);

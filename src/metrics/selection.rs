@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 /// Which scalar of a metric the comparison uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Norm {
     /// `∫ f ds` (the paper's equations).

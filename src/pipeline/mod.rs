@@ -14,7 +14,6 @@ pub mod robust;
 pub mod run;
 pub mod selection;
 pub mod setup;
-pub mod shard;
 pub mod states;
 pub mod status;
 pub mod sweep;

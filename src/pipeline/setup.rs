@@ -48,11 +48,11 @@ impl Setup {
                 let text = crate::input::read_text_bounded(&p, crate::input::MAX_TEXT_FILE_BYTES, false)
                     .map_err(|error| Error::Io { path: p.clone(), error })?;
                 let name = p.display().to_string();
-                (RobotTree::from_urdf_str(&text, &name)?, (name, super::shard::digest(text.as_bytes())))
+                (RobotTree::from_urdf_str(&text, &name)?, (name, crate::input::digest(text.as_bytes())))
             }
             None => (
                 RobotTree::from_urdf_str(defaults::BAXTER_URDF, defaults::BAXTER_URDF_SOURCE)?,
-                (defaults::BAXTER_URDF_SOURCE.to_string(), super::shard::digest(defaults::BAXTER_URDF.as_bytes())),
+                (defaults::BAXTER_URDF_SOURCE.to_string(), crate::input::digest(defaults::BAXTER_URDF.as_bytes())),
             ),
         };
         let gravity = gravity.unwrap_or(scene.gravity);
@@ -200,7 +200,7 @@ pub struct Inputs {
 impl Inputs {
     /// Load and validate everything `spec` names: the scene, its robot, the
     /// tasks (names must differ: they name the output files) and the grasps.
-    pub fn load(spec: &InputSpec) -> anyhow::Result<Inputs> {
+    pub fn load(spec: &InputSpec) -> crate::error::StudyResult<Inputs> {
         let mut scene = match &spec.scene {
             Some(p) => Scene::from_file_with(p, &spec.limits)?,
             None => defaults::paper_scene()?,
@@ -293,7 +293,7 @@ fn check_waypoints(scene: &Scene, tasks: &[Task], limits: &Limits) -> Result<(),
 }
 
 /// Read task files (empty: the embedded paper tasks); two tasks may not share a name.
-pub fn load_tasks(paths: &[PathBuf]) -> anyhow::Result<Vec<Task>> {
+pub fn load_tasks(paths: &[PathBuf]) -> crate::error::StudyResult<Vec<Task>> {
     let tasks: Vec<Task> = if paths.is_empty() {
         defaults::paper_tasks()?
     } else {
@@ -302,7 +302,9 @@ pub fn load_tasks(paths: &[PathBuf]) -> anyhow::Result<Vec<Task>> {
     let mut names: Vec<&str> = tasks.iter().map(|t| t.name.as_str()).collect();
     names.sort_unstable();
     if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
-        anyhow::bail!(BadInput(format!("two tasks are named '{}': their outputs would overwrite each other", w[0])));
+        return Err(
+            BadInput(format!("two tasks are named '{}': their outputs would overwrite each other", w[0])).into()
+        );
     }
     Ok(tasks)
 }
@@ -314,7 +316,7 @@ pub fn resolve_grasps(
     scene: &Scene,
     selection: &GraspSelection,
     limits: &Limits,
-) -> anyhow::Result<(Vec<Grasp>, String)> {
+) -> crate::error::StudyResult<(Vec<Grasp>, String)> {
     let (all, set, described): (std::borrow::Cow<[Grasp]>, String, String) = match &selection.source {
         GraspSource::Scene => (scene.grasps.as_slice().into(), "scene".into(), format!("the scene {}", scene.source)),
         GraspSource::Dense => {
@@ -323,9 +325,10 @@ pub fn resolve_grasps(
             let field = format!("{}: grasp_space.spacing", scene.source);
             limits.check_input(&field, "dense candidates", n, limits.candidates)?;
             let Some(grasps) = scene.dense_grasps_until(crate::pipeline::interrupt::requested) else {
-                anyhow::bail!(crate::error::Interrupted(format!(
+                return Err(crate::error::Interrupted(format!(
                     "interrupted while making {n} dense candidates: nothing written"
-                )));
+                ))
+                .into());
             };
             (grasps.into(), "dense".into(), format!("the dense set of {}", scene.source))
         }
@@ -334,12 +337,13 @@ pub fn resolve_grasps(
             let mut stems: std::collections::HashMap<String, &str> = std::collections::HashMap::new();
             for g in &grasps {
                 if let Some(other) = stems.insert(file_safe(&g.label), &g.label) {
-                    anyhow::bail!(BadInput(format!(
+                    return Err(BadInput(format!(
                         "{}: ids '{other}' and '{}' make the same file name '{}': rename one",
                         p.display(),
                         g.label,
                         file_safe(&g.label)
-                    )));
+                    ))
+                    .into());
                 }
             }
             (grasps.into(), p.display().to_string(), p.display().to_string())
@@ -350,7 +354,7 @@ pub fn resolve_grasps(
         Some(ids) => pick(&all, ids, &described).map_err(BadInput)?,
     };
     if grasps.is_empty() {
-        anyhow::bail!(BadInput("--grasps: the candidate set is empty (check [grasp_space] of the scene)".into()));
+        return Err(BadInput("--grasps: the candidate set is empty (check [grasp_space] of the scene)".into()).into());
     }
     Ok((grasps, set))
 }

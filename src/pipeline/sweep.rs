@@ -46,8 +46,8 @@ pub fn objectives(r: &RunResult, norm: Norm) -> Option<Objectives> {
 pub fn evaluate_all<'a>(
     inputs: &'a Inputs,
     norm: Norm,
-    finished: &(dyn Fn(&Task, &RunResult) -> anyhow::Result<()> + Sync),
-) -> anyhow::Result<Vec<TaskOutcome<'a>>> {
+    finished: &(dyn Fn(&Task, &RunResult) -> crate::error::StudyResult<()> + Sync),
+) -> crate::error::StudyResult<Vec<TaskOutcome<'a>>> {
     let all: Vec<usize> = (0..inputs.pairs().len()).collect();
     Ok(outcomes(inputs, evaluate_pairs(inputs, &all, finished)?, norm))
 }
@@ -57,12 +57,12 @@ pub fn evaluate_all<'a>(
 pub fn evaluate_pairs(
     inputs: &Inputs,
     selected: &[usize],
-    finished: &(dyn Fn(&Task, &RunResult) -> anyhow::Result<()> + Sync),
-) -> anyhow::Result<Vec<RunResult>> {
+    finished: &(dyn Fn(&Task, &RunResult) -> crate::error::StudyResult<()> + Sync),
+) -> crate::error::StudyResult<Vec<RunResult>> {
     let pairs = inputs.pairs();
     selected
         .par_iter()
-        .map(|&i| -> anyhow::Result<RunResult> {
+        .map(|&i| -> crate::error::StudyResult<RunResult> {
             let (t, g) = pairs[i];
             let task = &inputs.tasks[t];
             let r = evaluate_run(&inputs.setup, task, &inputs.grasps[g])?;

@@ -57,15 +57,7 @@ use crate::spatial::Pose;
 /// Log times start here (2017-07-14T02:40:00Z): a fixed epoch keeps files byte-identical.
 pub const EPOCH_NS: u64 = 1_500_000_000_000_000_000;
 
-/// Errors writing a recording; names the file.
-#[derive(Debug, thiserror::Error)]
-#[error("cannot write recording {path}: {message}")]
-pub struct RecordError {
-    /// The recording's final path.
-    pub path: String,
-    /// What went wrong.
-    pub message: String,
-}
+pub use crate::error::RecordError;
 
 #[derive(foxglove::Encode)]
 struct JointTorques {

@@ -3,10 +3,9 @@
 
 use std::path::PathBuf;
 
-use anyhow::Context;
 use nalgebra::{Translation3, Vector3};
 
-use crate::error::{BadInput, Interrupted};
+use crate::error::{BadInput, Failure, Interrupted, StudyResult};
 use crate::export::fmt_f64;
 use crate::model::{gravity_if, Chain, ChainOptions, Payload, RobotTree};
 use crate::output::{check_output_path, write_atomic};
@@ -81,7 +80,7 @@ pub fn check_output_dir(path: &std::path::Path) -> Result<(), BadInput> {
 const CELLS_PER_CHUNK: u64 = 1 << 18;
 
 /// Run `dynamics`; returns the number of rows written.
-pub fn run(opts: &DynamicsOptions) -> anyhow::Result<usize> {
+pub fn run(opts: &DynamicsOptions) -> StudyResult<usize> {
     check_output_dir(&opts.output)?;
     crate::input::check_input_file(&opts.input, opts.limits.state_file_bytes, opts.limits.allow_large)?;
     let tree = RobotTree::from_file(&opts.urdf)?;
@@ -132,7 +131,7 @@ pub fn run(opts: &DynamicsOptions) -> anyhow::Result<usize> {
     header.extend(dynamics_columns(&joints, reader.has_direction()));
     // The rows stream through in chunks; a bad row or an interrupt stops the
     // write, and the temp file is removed (nothing is left under the output's name).
-    let mut stopped: Option<anyhow::Error> = None;
+    let mut stopped: Option<Failure> = None;
     let mut written = 0usize;
     let result = write_atomic(&opts.output, |w| {
         let mut wr = ::csv::Writer::from_writer(w);
@@ -175,6 +174,6 @@ pub fn run(opts: &DynamicsOptions) -> anyhow::Result<usize> {
     if let Some(e) = stopped {
         return Err(e);
     }
-    result.context("writing the dynamics output")?;
+    result?;
     Ok(written)
 }

@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 
-use crate::error::BadInput;
+use crate::error::{BadInput, Failure, StudyResult};
 
 /// The K-th of N slices (K from 1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -68,8 +68,10 @@ impl Shard {
 
 /// The format tag of shard files (2: a SHA-256 trailer, the URDF among the
 /// inputs, a sweep's per-run files listed with their digests; 3: a sweep's
-/// grasps as a `--grasps` selection, any set, not numbers of the scene's).
-pub const FORMAT: &str = "postgrasp shard 3";
+/// grasps as a `--grasps` selection, any set, not numbers of the scene's; 4:
+/// every request holds its scene, tasks and grasps as one
+/// [`crate::study::RunSet`]).
+pub const FORMAT: &str = "postgrasp shard 4";
 
 /// The bytes between a shard file's payload and its SHA-256.
 pub const TRAILER: &[u8; 8] = b"PGSHA256";
@@ -122,25 +124,20 @@ pub struct ShardFile<R> {
     pub results: Vec<(usize, R)>,
 }
 
-/// 64-bit FNV-1a of some bytes (a change detector, not a cryptographic hash).
-#[must_use]
-pub fn digest(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3))
-}
-
 /// The digests of input texts, named as given.
 #[must_use]
 pub fn input_digests(inputs: &[(String, &str)]) -> Vec<(String, u64)> {
-    inputs.iter().map(|(n, t)| (n.clone(), digest(t.as_bytes()))).collect()
+    inputs.iter().map(|(n, t)| (n.clone(), crate::input::digest(t.as_bytes()))).collect()
 }
 
 /// Write a shard file into `<out>/shards/`; returns its path.
-pub fn write_shard<R: Serialize>(out: &Path, file: &ShardFile<R>) -> anyhow::Result<PathBuf> {
+pub fn write_shard<R: Serialize>(out: &Path, file: &ShardFile<R>) -> StudyResult<PathBuf> {
     let dir = out.join("shards");
     std::fs::create_dir_all(&dir).map_err(|e| BadInput(format!("cannot create {}: {e}", dir.display())))?;
     let path = dir.join(file.shard.file_name(&file.command));
     let mut bytes = Vec::new();
-    ciborium::into_writer(file, &mut bytes).map_err(|e| anyhow::anyhow!("encoding {}: {e}", path.display()))?;
+    ciborium::into_writer(file, &mut bytes)
+        .map_err(|e| Failure::Internal(format!("encoding {}: {e}", path.display())))?;
     let digest = {
         use sha2::Digest;
         sha2::Sha256::digest(&bytes)
@@ -160,7 +157,7 @@ pub fn save<Q: Serialize, R: Serialize>(
     shard: Shard,
     units: usize,
     results: Vec<(usize, R)>,
-) -> anyhow::Result<PathBuf> {
+) -> StudyResult<PathBuf> {
     let file = ShardFile {
         format: FORMAT.into(),
         version: env!("CARGO_PKG_VERSION").into(),
@@ -175,7 +172,7 @@ pub fn save<Q: Serialize, R: Serialize>(
 }
 
 /// The command a shard file is for, without decoding its results.
-pub fn command_of(path: &Path) -> anyhow::Result<String> {
+pub fn command_of(path: &Path) -> StudyResult<String> {
     #[derive(Deserialize)]
     struct Head {
         format: String,
@@ -186,15 +183,16 @@ pub fn command_of(path: &Path) -> anyhow::Result<String> {
     let h: Head = ciborium::from_reader(&bytes[..])
         .map_err(|e| BadInput(format!("{}: not a postgrasp shard file ({e})", path.display())))?;
     if h.format != FORMAT {
-        anyhow::bail!(BadInput(format!("{}: not a postgrasp shard file (format '{}')", path.display(), h.format)));
+        return Err(BadInput(format!("{}: not a postgrasp shard file (format '{}')", path.display(), h.format)).into());
     }
     if h.version != env!("CARGO_PKG_VERSION") {
-        anyhow::bail!(BadInput(format!(
+        return Err(BadInput(format!(
             "{}: written by postgrasp {}, this is {}: merge with the version that wrote it",
             path.display(),
             h.version,
             env!("CARGO_PKG_VERSION")
-        )));
+        ))
+        .into());
     }
     Ok(h.command)
 }
@@ -203,7 +201,7 @@ pub fn command_of(path: &Path) -> anyhow::Result<String> {
 /// or itself holds `*.bin` files), sorted by path. A file reached twice (the
 /// same argument twice, or a directory and a file in it) is refused: a merge
 /// names each shard once.
-pub fn shard_paths(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
+pub fn shard_paths(paths: &[PathBuf]) -> StudyResult<Vec<PathBuf>> {
     let mut out: Vec<(PathBuf, PathBuf)> = Vec::new();
     for p in paths {
         if p.is_file() {
@@ -217,7 +215,7 @@ pub fn shard_paths(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
             .filter(|f| f.extension().is_some_and(|x| x == "bin"))
             .collect();
         if found.is_empty() {
-            anyhow::bail!(BadInput(format!("{}: no shard files (*.bin) there", dir.display())));
+            return Err(BadInput(format!("{}: no shard files (*.bin) there", dir.display())).into());
         }
         out.extend(found.drain(..).map(|f| (f, p.clone())));
     }
@@ -225,12 +223,13 @@ pub fn shard_paths(paths: &[PathBuf]) -> anyhow::Result<Vec<PathBuf>> {
     for (file, via) in &out {
         let key = std::fs::canonicalize(file).unwrap_or_else(|_| file.clone());
         if let Some(first) = seen.insert(key, via) {
-            anyhow::bail!(BadInput(format!(
+            return Err(BadInput(format!(
                 "{} is named twice (through {} and {}): name each shard once",
                 file.display(),
                 first.display(),
                 via.display()
-            )));
+            ))
+            .into());
         }
     }
     let mut files: Vec<PathBuf> = out.into_iter().map(|(f, _)| f).collect();
@@ -253,7 +252,7 @@ pub struct Merged<R> {
 
 /// Read the shard files of one command and check that they are one split: same
 /// version, request and inputs, the same N, each K once, every unit once.
-pub fn read_split<R: DeserializeOwned>(paths: &[PathBuf]) -> anyhow::Result<Merged<R>> {
+pub fn read_split<R: DeserializeOwned>(paths: &[PathBuf]) -> StudyResult<Merged<R>> {
     let mut files: Vec<(PathBuf, ShardFile<R>)> = Vec::with_capacity(paths.len());
     for p in paths {
         let bytes = read_verified(p)?;
@@ -272,10 +271,10 @@ pub fn read_split<R: DeserializeOwned>(paths: &[PathBuf]) -> anyhow::Result<Merg
             ))
         };
         if f.command != first.command {
-            anyhow::bail!(differs("commands"));
+            return Err(differs("commands").into());
         }
         if f.request != first.request {
-            anyhow::bail!(differs("options"));
+            return Err(differs("options").into());
         }
         if f.inputs != first.inputs {
             let which = f
@@ -284,28 +283,29 @@ pub fn read_split<R: DeserializeOwned>(paths: &[PathBuf]) -> anyhow::Result<Merg
                 .zip(&first.inputs)
                 .find(|(a, b)| a != b)
                 .map_or_else(|| "input files".to_string(), |(a, _)| format!("input files ({} differs)", a.0));
-            anyhow::bail!(differs(&which));
+            return Err(differs(&which).into());
         }
         if f.shard.n != n || f.units != first.units {
-            anyhow::bail!(differs("shard counts"));
+            return Err(differs("shard counts").into());
         }
     }
     let mut seen = vec![None::<&Path>; n];
     for (p, f) in &files {
         if let Some(other) = seen[f.shard.k - 1] {
-            anyhow::bail!(BadInput(format!(
+            return Err(BadInput(format!(
                 "shard {}/{n} is given twice: {} and {}",
                 f.shard.k,
                 other.display(),
                 p.display()
-            )));
+            ))
+            .into());
         }
         seen[f.shard.k - 1] = Some(p);
     }
     let missing: Vec<String> =
         seen.iter().enumerate().filter(|(_, s)| s.is_none()).map(|(k, _)| format!("{}/{n}", k + 1)).collect();
     if !missing.is_empty() {
-        anyhow::bail!(BadInput(format!("missing shards: {}", missing.join(", "))));
+        return Err(BadInput(format!("missing shards: {}", missing.join(", "))).into());
     }
     let units = first.units;
     let (request, inputs) = (first.request.clone(), first.inputs.clone());
@@ -314,11 +314,9 @@ pub fn read_split<R: DeserializeOwned>(paths: &[PathBuf]) -> anyhow::Result<Merg
     for (p, f) in files {
         for (i, r) in f.results {
             if i >= units || !f.shard.owns(i) || slots[i].is_some() {
-                anyhow::bail!(BadInput(format!(
-                    "{}: unit {i} does not belong to shard {}/{n}",
-                    p.display(),
-                    f.shard.k
-                )));
+                return Err(
+                    BadInput(format!("{}: unit {i} does not belong to shard {}/{n}", p.display(), f.shard.k)).into()
+                );
             }
             slots[i] = Some(r);
             sources[i] = p.clone();
@@ -346,14 +344,13 @@ pub fn check_inputs(recorded: &[(String, u64)], now: &[(String, u64)]) -> Result
 }
 
 /// A request as bytes (CBOR), to compare and store.
-pub fn encode<T: Serialize>(x: &T) -> anyhow::Result<Vec<u8>> {
+pub fn encode<T: Serialize>(x: &T) -> StudyResult<Vec<u8>> {
     let mut bytes = Vec::new();
-    ciborium::into_writer(x, &mut bytes).map_err(|e| anyhow::anyhow!("encoding a request: {e}"))?;
+    ciborium::into_writer(x, &mut bytes).map_err(|e| Failure::Internal(format!("encoding a request: {e}")))?;
     Ok(bytes)
 }
 
 /// A request back from [`encode`].
-pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> anyhow::Result<T> {
-    ciborium::from_reader(bytes)
-        .map_err(|e| anyhow::anyhow!(BadInput(format!("a shard's request cannot be read: {e}"))))
+pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> StudyResult<T> {
+    ciborium::from_reader(bytes).map_err(|e| BadInput(format!("a shard's request cannot be read: {e}")).into())
 }

@@ -6,8 +6,7 @@ use std::fmt::Write as _;
 
 use rayon::prelude::*;
 
-use crate::commands::progress_bar;
-use crate::error::{BadInput, Interrupted};
+use crate::error::{BadInput, Interrupted, StudyResult};
 use crate::pipeline::{evaluate_run_with, Detail, InputSpec, Inputs, RunStatus};
 use crate::planning::Limits;
 
@@ -48,15 +47,16 @@ pub struct ReachCell {
 }
 
 /// Scan the grid: every cell's worst margin, and the printed table.
-pub fn scan(args: &ReachOptions) -> anyhow::Result<(Vec<ReachCell>, String)> {
+pub fn scan(args: &ReachOptions) -> StudyResult<(Vec<ReachCell>, String)> {
     if !(args.step.is_finite() && args.step > 0.0 && args.span.is_finite() && args.span >= 0.0) {
-        anyhow::bail!(BadInput(format!(
+        return Err(BadInput(format!(
             "--step must be positive and --span non-negative, got {:?} and {:?}",
             args.step, args.span
-        )));
+        ))
+        .into());
     }
     if !(args.margin.is_finite() && args.margin >= 0.0) {
-        anyhow::bail!(BadInput(format!("--margin must be a finite angle >= 0 rad, got {:?}", args.margin)));
+        return Err(BadInput(format!("--margin must be a finite angle >= 0 rad, got {:?}", args.margin)).into());
     }
     let side = 2.0 * (args.span / args.step + 1e-9).floor() + 1.0;
     args.limits.check_input("--span / --step", "grid points", side * side, args.limits.reach_points)?;
@@ -68,7 +68,7 @@ pub fn scan(args: &ReachOptions) -> anyhow::Result<(Vec<ReachCell>, String)> {
     // The grid streams row by row (x fixed, every y in parallel): memory grows
     // with the positions scanned, never with the grid's size up front.
     let side_cells = 2 * n + 1;
-    let pb = progress_bar((side_cells * side_cells) as u64, args.quiet, "scanning");
+    let pb = super::Console::new(args.quiet).bar((side_cells * side_cells) as u64, "scanning");
     let mut results: Vec<ReachCell> = Vec::new();
     for kx in -n..=n {
         if crate::pipeline::interrupt::requested() {
@@ -77,7 +77,7 @@ pub fn scan(args: &ReachOptions) -> anyhow::Result<(Vec<ReachCell>, String)> {
         let x = centre.x + kx as f64 * args.step;
         let row: Vec<ReachCell> = (-n..=n)
             .into_par_iter()
-            .map(|ky| -> anyhow::Result<ReachCell> {
+            .map(|ky| -> StudyResult<ReachCell> {
                 let y = centre.y + ky as f64 * args.step;
                 let mut setup = inputs.setup.clone();
                 setup.scene.object.base_from_object.translation.vector.x = x;
@@ -112,7 +112,7 @@ pub fn scan(args: &ReachOptions) -> anyhow::Result<(Vec<ReachCell>, String)> {
                 pb.inc(1);
                 Ok(cell)
             })
-            .collect::<anyhow::Result<_>>()?;
+            .collect::<StudyResult<_>>()?;
         results.extend(row);
     }
     pb.finish_and_clear();
@@ -162,17 +162,17 @@ pub fn scan(args: &ReachOptions) -> anyhow::Result<(Vec<ReachCell>, String)> {
     Ok((results, s))
 }
 
-/// Run `reach`.
-pub fn run(args: &ReachOptions) -> anyhow::Result<()> {
+/// Run `reach`: the printed table of a complete scan.
+pub fn run(args: &ReachOptions) -> StudyResult<String> {
     let (cells, text) = scan(args)?;
     let n = (args.span / args.step + 1e-9).floor() as usize;
     let total = (2 * n + 1) * (2 * n + 1);
     if cells.len() < total || cells.iter().any(|c| c.interrupted) {
         let done = cells.iter().filter(|c| !c.interrupted).count();
-        anyhow::bail!(Interrupted(format!(
+        return Err(Interrupted(format!(
             "reach interrupted: {done} of {total} positions were scanned; no table printed"
-        )));
+        ))
+        .into());
     }
-    print!("{text}");
-    Ok(())
+    Ok(text)
 }

@@ -1,82 +1,116 @@
 //! `postgrasp evaluate`: the paper pipeline for every (task, grasp), with the
 //! per-task comparison, waypoint CSVs, a JSON/CSV summary, report.md and figures.
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
-use crate::commands::{progress_bar, write_figure};
-use crate::error::Interrupted;
+use super::{
+    drawn, finish_gates, gate_spec, pretty, write_figure, Console, GateSource, Gates, Prepared, RunSet, Shard, Study,
+};
+use crate::error::{Interrupted, StudyResult};
 use crate::export::{csv, json, markdown, plots};
 use crate::metrics::selection::Norm;
-use crate::output::{prepare_out_dir, write_atomic, write_bytes};
-use crate::pipeline::{evaluate_all, InputSpec, Inputs, RunResult, RunStatus, TaskOutcome};
+use crate::output::{write_atomic, write_bytes};
+use crate::pipeline::sweep::{any_interrupted, evaluate_pairs, outcomes};
+use crate::pipeline::{Inputs, RunResult, RunStatus, TaskOutcome};
 use crate::planning::Task;
 
-/// What `evaluate` runs and where it writes.
-#[derive(Clone, Debug)]
-pub struct EvaluateOptions {
+/// Everything that decides `evaluate`'s outputs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EvaluateRequest {
     /// Scene, tasks, grasps, gravity.
-    pub inputs: InputSpec,
-    /// Output directory (`waypoints/`, `report/`).
-    pub out: PathBuf,
+    pub runs: RunSet,
     /// Integral or L2 norm for the comparison.
     pub norm: Norm,
-    /// Print nothing but errors.
-    pub quiet: bool,
-    /// Print the summary as JSON on stdout.
+    /// Print the summary as JSON on stdout instead of the tables.
     pub json: bool,
-    /// Evaluate regression gates (`--check`): exit 1 when one fails.
-    pub check: Option<super::GateSource>,
 }
 
-/// Run `evaluate`.
-pub fn run(opts: &EvaluateOptions) -> anyhow::Result<()> {
-    let inputs = Inputs::load(&opts.inputs)?;
-    let gates = opts.check.as_ref().map(|c| super::gate_spec(c, &inputs)).transpose()?;
-    let _lock = prepare_out_dir(&opts.out, &["report", "waypoints"])?;
-    let total = (inputs.tasks.len() * inputs.grasps.len()) as u64;
-    let pb = progress_bar(total, opts.quiet || opts.json, "evaluating");
-    let joints = inputs.setup.chain.joint_names();
-    let outcomes = evaluate_all(&inputs, opts.norm, &|task, run| {
-        write_waypoints(&opts.out, &inputs, &joints, task, run)?;
-        pb.inc(1);
-        Ok(())
-    })?;
-    pb.finish_and_clear();
-    crate::pipeline::interrupt::test_point("runs_done");
-    let interrupted = crate::pipeline::sweep::any_interrupted(&outcomes);
-    let figures = write_evaluation(&inputs, &outcomes, opts.norm, &opts.out, interrupted)?;
-    write_page(&inputs, &outcomes, &figures, None, &opts.out)?;
-    let md = markdown::evaluation_report(&inputs, &outcomes, opts.norm, interrupted);
-    let report_md = opts.out.join("report").join("report.md");
-    write_bytes(&report_md, md.as_bytes())?;
-    let mut stdout = std::io::stdout().lock();
-    if opts.json {
-        serde_json::to_writer_pretty(&mut stdout, &json::run_summary(&inputs, &outcomes, opts.norm, interrupted))?;
-        writeln!(stdout)?;
-    } else if !opts.quiet {
-        write!(stdout, "{}", markdown::tables(&inputs, &outcomes, opts.norm))?;
-        if !inputs.setup.scene.has_gripper {
-            writeln!(stdout, "{}", markdown::NO_GRIPPER)?;
+/// `evaluate` ready to run: the analytic pipeline of every (task, grasp).
+pub struct Evaluation {
+    base: Prepared<EvaluateRequest>,
+    gates: Option<Gates>,
+}
+
+impl Evaluation {
+    /// The same study with regression gates (`--check`): its finish fails (exit 1) when one fails.
+    pub fn checked(mut self, source: Option<&GateSource>) -> StudyResult<Evaluation> {
+        self.gates = source.map(|c| gate_spec(c, &self.base.inputs)).transpose()?;
+        Ok(self)
+    }
+}
+
+impl Study for Evaluation {
+    const NAME: &'static str = "evaluate";
+    const WRITES_PER_UNIT: bool = true;
+    const UNITS: &'static str = "runs";
+    type Request = EvaluateRequest;
+    type Result = RunResult;
+    type Output = ();
+
+    fn prepare(request: &EvaluateRequest) -> StudyResult<Evaluation> {
+        Ok(Evaluation { base: Prepared::load(request, &request.runs, Vec::new())?, gates: None })
+    }
+    fn prepared(&self) -> &Prepared<EvaluateRequest> {
+        &self.base
+    }
+    fn unit_count(&self) -> usize {
+        self.base.inputs.pairs().len()
+    }
+    fn folders(&self) -> Vec<&'static str> {
+        vec!["report", "waypoints"]
+    }
+    fn progress(&self, selected: usize) -> (u64, &'static str) {
+        (selected as u64, "evaluating")
+    }
+    fn stopped(&self, _: Option<Shard>) -> String {
+        "evaluate interrupted: nothing was written".into()
+    }
+    fn evaluate(&self, selected: &[usize], out: &Path, progress: &(dyn Fn() + Sync)) -> StudyResult<Vec<RunResult>> {
+        let joints = self.base.inputs.setup.chain.joint_names();
+        evaluate_pairs(&self.base.inputs, selected, &|task, run| {
+            write_waypoints(out, &self.base.inputs, &joints, task, run)?;
+            progress();
+            Ok(())
+        })
+    }
+    fn finish(&self, runs: Vec<RunResult>, out: &Path, console: &Console) -> StudyResult<()> {
+        let (inputs, norm) = (&self.base.inputs, self.base.request.norm);
+        let outcomes = outcomes(inputs, runs, norm);
+        let interrupted = any_interrupted(&outcomes);
+        let figures = write_evaluation(inputs, &outcomes, norm, out, interrupted)?;
+        write_page(inputs, &outcomes, &figures, None, out)?;
+        let md = markdown::evaluation_report(inputs, &outcomes, norm, interrupted);
+        let report_md = out.join("report").join("report.md");
+        write_bytes(&report_md, md.as_bytes())?;
+        if self.base.request.json {
+            // The summary on stdout whatever the console (the command makes it quiet for JSON).
+            print!("{}", pretty(&json::run_summary(inputs, &outcomes, norm, interrupted))?);
+        } else {
+            let mut text = markdown::tables(inputs, &outcomes, norm);
+            if !inputs.setup.scene.has_gripper {
+                text.push_str(&format!("{}\n", markdown::NO_GRIPPER));
+            }
+            console.say(&format!("{text}wrote {}\n", report_md.display()));
         }
-        writeln!(stdout, "wrote {}", report_md.display())?;
+        if interrupted {
+            let runs = outcomes.iter().flat_map(|o| &o.runs);
+            let done = runs.clone().filter(|r| r.status != RunStatus::Interrupted).count();
+            return Err(Interrupted(format!(
+                "evaluate interrupted: {done} of {} runs finished and were written; {} lists every run's status",
+                runs.count(),
+                out.join("report").join("summary.json").display()
+            ))
+            .into());
+        }
+        if let Some((spec, source)) = &self.gates {
+            let report = crate::gates::evaluate(spec, "evaluate", source, inputs, &outcomes, None);
+            finish_gates(&report, out, console)?;
+        }
+        Ok(())
     }
-    if interrupted {
-        let runs = outcomes.iter().flat_map(|o| &o.runs);
-        let done = runs.clone().filter(|r| r.status != RunStatus::Interrupted).count();
-        anyhow::bail!(Interrupted(format!(
-            "evaluate interrupted: {done} of {} runs finished and were written; {} lists every run's status",
-            runs.count(),
-            opts.out.join("report").join("summary.json").display()
-        )));
-    }
-    if let Some((spec, source)) = gates {
-        let report = crate::gates::evaluate(&spec, "evaluate", &source, &inputs, &outcomes, None);
-        super::finish_gates(&report, &opts.out, opts.quiet || opts.json)?;
-    }
-    Ok(())
 }
 
 /// `waypoints/<task>_gNN.csv` of a finished run (none for a run that did not get that far).
@@ -86,7 +120,7 @@ pub(crate) fn write_waypoints(
     joints: &[&str],
     task: &Task,
     run: &RunResult,
-) -> anyhow::Result<()> {
+) -> StudyResult<()> {
     if !run.waypoints.is_empty() {
         let path = out.join("waypoints").join(format!("{}.csv", inputs.stem_of(&task.name, run.grasp)));
         write_atomic(&path, |w| csv::waypoints(w, joints, run))?;
@@ -106,16 +140,16 @@ pub(crate) fn write_evaluation(
     norm: Norm,
     out: &Path,
     interrupted: bool,
-) -> anyhow::Result<Vec<PageFigures>> {
+) -> StudyResult<Vec<PageFigures>> {
     let joints = inputs.setup.chain.joint_names();
     let report = out.join("report");
     let summary = json::run_summary(inputs, outcomes, norm, interrupted);
-    write_bytes(&report.join("summary.json"), json::to_pretty(&summary)?.as_bytes())?;
+    write_bytes(&report.join("summary.json"), pretty(&summary)?.as_bytes())?;
     write_atomic(&report.join("summary.csv"), |w| csv::run_summary(w, outcomes, &joints))?;
     // Each task's figures are independent files: drawn in parallel.
     outcomes
         .par_iter()
-        .map(|o| -> anyhow::Result<PageFigures> {
+        .map(|o| -> StudyResult<PageFigures> {
             let name = &o.task.name;
             let numbers: Vec<usize> = o.runs.iter().map(|r| r.grasp).collect();
             let rows: Vec<Vec<f64>> =
@@ -168,7 +202,7 @@ pub(crate) fn write_evaluation(
             // The page shows the metrics, the effective mass and the safe speed.
             let mut shown = Vec::new();
             for (stem, fig) in figures {
-                let fig = fig.map_err(|e| anyhow::anyhow!("drawing {stem}: {e}"))?;
+                let fig = drawn(&stem, fig)?;
                 write_figure(&report, &stem, &fig)?;
                 if stem.ends_with("_metrics") || stem.ends_with("_effective_mass") || stem.ends_with("_safe_speed") {
                     shown.push((stem, fig.svg));
@@ -186,7 +220,7 @@ pub(crate) fn write_page(
     figures: &[PageFigures],
     sims: Option<&[crate::sim::SimSummary]>,
     out: &Path,
-) -> anyhow::Result<()> {
+) -> StudyResult<()> {
     let recordings: Vec<(String, usize, String)> = sims
         .unwrap_or_default()
         .iter()
