@@ -11,7 +11,7 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use postgrasp::kinematics::ik::Integrator;
-use postgrasp::pipeline::feasibility::{evaluate_candidate, Geometry};
+use postgrasp::pipeline::feasibility::{evaluate_candidate, TableClearance};
 use postgrasp::pipeline::Setup;
 use postgrasp::planning::{Scene, Task};
 use rayon::prelude::*;
@@ -29,7 +29,7 @@ fn bench(c: &mut Criterion) {
     g.throughput(Throughput::Elements(grasps.len() as u64));
     for integrator in [Integrator::Rk4, Integrator::Taylor] {
         setup.scene.ik.integrator = integrator;
-        let geometry = Geometry::new(&setup);
+        let geometry = TableClearance::new(&setup);
         g.bench_function(format!("{integrator:?}").to_lowercase(), |b| {
             b.iter(|| {
                 let n: usize = grasps

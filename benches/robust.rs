@@ -8,7 +8,7 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use postgrasp::metrics::selection::Objective;
+use postgrasp::metrics::objective::Objective;
 use postgrasp::pipeline::robust::Feasibility;
 use postgrasp::study::{RobustRequest, Robustness, RunSet, Study};
 

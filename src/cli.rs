@@ -11,9 +11,9 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use crate::error::{BadInput, Failure};
-use crate::metrics::selection::Norm;
+use crate::metrics::objective::Norm;
 use crate::planning::{GraspSelection, Limits};
-use crate::study::{ChainSpec, DynamicsOptions, GateSource, PayloadBox, RunSet};
+use crate::study::{BaxterArm, ChainSpec, DynamicsOptions, GateSource, PayloadBox, RunSet};
 
 /// The command line.
 #[derive(Parser, Debug)]
@@ -100,7 +100,7 @@ pub struct RobustArgs {
     vary: String,
     /// The objectives compared, two or more of tov, tme, tem, grip.
     #[arg(long, value_parser = objective_list, default_value = "tov,tme,tem")]
-    objectives: List<crate::metrics::selection::Objective>,
+    objectives: List<crate::metrics::objective::Objective>,
     /// Weights of the objectives' costs, one per objective (default: all 1).
     #[arg(long, value_parser = numbers)]
     weights: Option<List<f64>>,
@@ -324,7 +324,7 @@ pub struct ParetoArgs {
     integrator: Option<crate::kinematics::ik::Integrator>,
     /// The objectives compared, two or more of tov, tme, tem, grip (grip needs [gripper] force and friction).
     #[arg(long, value_parser = objective_list, default_value = "tov,tme,tem")]
-    objectives: List<crate::metrics::selection::Objective>,
+    objectives: List<crate::metrics::objective::Objective>,
     /// Weights of the objectives' costs for the weighted-sum choice, one per objective (default: all 1).
     #[arg(long, value_parser = numbers)]
     weights: Option<List<f64>>,
@@ -430,8 +430,8 @@ fn numbers(s: &str) -> Result<List<f64>, String> {
         .map(List)
 }
 
-fn objective_list(s: &str) -> Result<List<crate::metrics::selection::Objective>, String> {
-    crate::metrics::selection::Objective::parse_list(s).map(List)
+fn objective_list(s: &str) -> Result<List<crate::metrics::objective::Objective>, String> {
+    crate::metrics::objective::Objective::parse_list(s).map(List)
 }
 
 /// Parse `X,Y,Z` into three finite numbers.
@@ -502,9 +502,9 @@ impl DynamicsArgs {
             return Err(BadInput("--arm sets the base to Baxter's `base`: give --base with --tip instead".into()));
         }
         let chain = match (self.arm, self.tip) {
-            (Some(arm), None) => ChainSpec::BaxterArm(arm == Arm::Left),
+            (Some(arm), None) => ChainSpec::Baxter(if arm == Arm::Left { BaxterArm::Left } else { BaxterArm::Right }),
             (None, Some(tip)) => ChainSpec::BaseTip { base: self.base, tip },
-            (None, None) if self.urdf.is_none() => ChainSpec::BaxterArm(true),
+            (None, None) if self.urdf.is_none() => ChainSpec::Baxter(BaxterArm::Left),
             (None, None) => return Err(BadInput(
                 "--tip FRAME is needed: name the chain's tip link of this URDF (and --base LINK if it is not the root)"
                     .into(),

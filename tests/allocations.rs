@@ -10,7 +10,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use common::repo;
 use postgrasp::kinematics::ik::Integrator;
-use postgrasp::pipeline::feasibility::{evaluate_candidate, Geometry};
+use postgrasp::pipeline::feasibility::{evaluate_candidate, TableClearance};
 use postgrasp::planning::Task;
 
 struct Counting;
@@ -47,7 +47,7 @@ fn allocations_do_not_grow_with_the_number_of_waypoints() {
     let grasp = setup.scene.grasps[4].clone();
     for integrator in [Integrator::Taylor, Integrator::Rk4] {
         setup.scene.ik.integrator = integrator;
-        let geometry = Geometry::new(&setup);
+        let geometry = TableClearance::new(&setup);
         let count = |task: &Task| {
             let before = ALLOCATIONS.load(Ordering::Relaxed);
             let out = evaluate_candidate(&setup, &geometry, task, &grasp).unwrap();

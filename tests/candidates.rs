@@ -7,7 +7,7 @@ mod common;
 use common::{bin, corpus, paper_setup, repo};
 use nalgebra::{Rotation3, Translation3, Vector3};
 use postgrasp::pipeline::evaluate_run;
-use postgrasp::pipeline::feasibility::{check_grasp_geometry, evaluate_candidate, Geometry, Rejection};
+use postgrasp::pipeline::feasibility::{check_grasp_geometry, evaluate_candidate, Rejection, TableClearance};
 use postgrasp::planning::candidates::load_candidate_file;
 use postgrasp::planning::{Grasp, Task};
 use postgrasp::spatial::Pose;
@@ -78,7 +78,7 @@ fn closing_width_of_a_tilted_chord() {
 #[test]
 fn a_grasp_pushing_the_gripper_into_the_table_is_rejected() {
     let setup = paper_setup(None);
-    let geometry = Geometry::new(&setup);
+    let geometry = TableClearance::new(&setup);
     let low = setup.scene.dense_grasps().into_iter().find(|g| g.label == "-y close-x+ z=-0.075").unwrap();
     let palm_half = setup.scene.gripper.palm[0] / 2.0;
     let expect = palm_half - (0.1 - 0.075);
@@ -99,7 +99,7 @@ fn a_grasp_pushing_the_gripper_into_the_table_is_rejected() {
 #[test]
 fn opening_limit_and_palm_in_object() {
     let setup = paper_setup(None);
-    let geometry = Geometry::new(&setup);
+    let geometry = TableClearance::new(&setup);
     let dense = setup.scene.dense_grasps();
     let long = dense.iter().find(|g| g.label.starts_with("top close-y+")).unwrap();
     assert!(matches!(
@@ -125,7 +125,7 @@ fn opening_limit_and_palm_in_object() {
 #[test]
 fn torque_rejections_follow_from_rnea() {
     let setup = paper_setup(None);
-    let geometry = Geometry::new(&setup);
+    let geometry = TableClearance::new(&setup);
     let task = Task::from_file(&repo("tasks/task1.toml")).unwrap();
     let mut rejected = 0;
     for g in &setup.scene.grasps {
@@ -158,7 +158,7 @@ fn torque_rejections_follow_from_rnea() {
 #[test]
 fn a_fast_task_is_rejected_at_a_velocity_limit() {
     let setup = paper_setup(None);
-    let geometry = Geometry::new(&setup);
+    let geometry = TableClearance::new(&setup);
     let text = std::fs::read_to_string(repo("tasks/task1.toml")).unwrap();
     let fast = text
         .replace("duration = 1.5", "duration = 0.15")

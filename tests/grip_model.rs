@@ -5,7 +5,7 @@
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use postgrasp::metrics::grip::{required_squeeze, required_wrench};
-use postgrasp::metrics::{GripModel, ObjectMotion, PadContact};
+use postgrasp::metrics::{GripProblem, ObjectMotion, PadContact};
 use postgrasp::spatial::Pose;
 
 /// The pads' forces for mean normal force `squeeze` and torsion transfer `s`:
@@ -115,7 +115,7 @@ fn the_grip_model_under_a_lateral_acceleration_equals_the_grasp_matrix_solution(
         (Vector3::new(0.0, 3.0, 0.0), Vector3::new(0.0, 0.0, -9.81)),
         (Vector3::new(0.0, 0.0, 0.5), Vector3::new(0.0, 9.81 * 0.5, -9.81 * 0.75f64.sqrt())),
     ] {
-        let model = GripModel {
+        let model = GripProblem {
             contact: c,
             mass,
             inertia_com: inertia,
@@ -192,7 +192,8 @@ fn the_wrench_on_a_spinning_tilted_object_equals_the_sum_over_its_point_masses()
         Rotation3::from_euler_angles(std::f64::consts::PI, 0.0, 0.3),
     );
     let c = contact();
-    let model = GripModel { contact: c, mass, inertia_com: inertia_body, object_from_grasp, gravity, available: 20.0 };
+    let model =
+        GripProblem { contact: c, mass, inertia_com: inertia_body, object_from_grasp, gravity, available: 20.0 };
     let motion = ObjectMotion {
         acceleration: Vector3::new(0.8, -0.5, 1.2),
         angular_velocity: Vector3::new(1.5, -2.0, 2.5),

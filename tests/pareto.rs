@@ -280,7 +280,7 @@ fn the_knee_scales_objectives_to_their_ranges() {
 /// non-negative weight per objective, not all zero.
 #[test]
 fn objective_lists_and_weights_are_checked() {
-    use postgrasp::metrics::selection::{check_weights, Objective};
+    use postgrasp::metrics::objective::{check_weights, Objective};
     assert_eq!(Objective::parse_list("tov,tme"), Ok(vec![Objective::Tov, Objective::Tme]));
     assert!(Objective::parse_list("tov").unwrap_err().contains("at least two"));
     assert!(Objective::parse_list("tov,tov").unwrap_err().contains("twice"));

@@ -5,7 +5,7 @@ mod common;
 
 use common::{paper_setup, paper_tasks, repo};
 use postgrasp::kinematics::frame_placement;
-use postgrasp::metrics::selection::select;
+use postgrasp::metrics::objective::{select, Objective, Values};
 use postgrasp::pipeline::{evaluate_run, trapezoid, RunStatus, Setup};
 use postgrasp::planning::{GraspPath, Scene, Task, TimeLaw};
 use postgrasp::Data;
@@ -191,32 +191,47 @@ fn trapezoid_rule() {
     assert!((trapezoid(&s, &f) - 1.0 / 3.0 - 1.0 / 60000.0).abs() < 1e-14, "h²/6 error for x²");
 }
 
+/// The paper's three values, the others absent.
+fn v3(x: [f64; 3]) -> Values {
+    Values::from_fn(|o| match o {
+        Objective::Tov => x[0],
+        Objective::Tme => x[1],
+        Objective::Tem => x[2],
+        _ => f64::NAN,
+    })
+}
+
+/// The paper's three of some values.
+fn paper3(v: Option<Values>) -> Option<[f64; 3]> {
+    v.map(|v| Objective::PAPER.map(|o| v[o]))
+}
+
 /// Normalisation by the maximum, best per objective, conflicts, ties and failed runs.
 #[test]
 fn selection_on_hand_made_numbers() {
     // Grasp 1 best in everything: no conflict.
-    let s = select(&[1, 2, 3], &[Some([4.0, 1.0, 2.0]), Some([2.0, 3.0, 4.0]), Some([1.0, 2.0, 3.0])]);
+    let s = select(&[1, 2, 3], &[Some(v3([4.0, 1.0, 2.0])), Some(v3([2.0, 3.0, 4.0])), Some(v3([1.0, 2.0, 3.0]))]);
     assert_eq!((s.best_tov, s.best_tme, s.best_tem, s.conflict), (Some(1), Some(1), Some(1), false));
-    assert_eq!(s.normalised[0], Some([1.0, 1.0 / 3.0, 0.5]));
-    assert_eq!(s.normalised[2], Some([0.25, 2.0 / 3.0, 0.75]));
+    assert_eq!(paper3(s.normalised[0]), Some([1.0, 1.0 / 3.0, 0.5]));
+    assert_eq!(paper3(s.normalised[2]), Some([0.25, 2.0 / 3.0, 0.75]));
     assert!(s.verdict.contains("grasp 1 is best in all three"));
     // One feasible grasp is not "best in all three": nothing was compared.
-    let s = select(&[1, 2, 3], &[None, Some([2.0, 3.0, 4.0]), None]);
+    let s = select(&[1, 2, 3], &[None, Some(v3([2.0, 3.0, 4.0])), None]);
     assert_eq!(s.best_tov, Some(2));
     assert!(s.verdict.contains("only grasp") && !s.verdict.contains("best in all three"), "{}", s.verdict);
     // Paper task 2's pattern: effort and effective mass favour 1, TOV 6.
-    let vals: Vec<_> = (1..=10).map(|g| Some([if g == 6 { 9.0 } else { 1.0 }, g as f64, g as f64])).collect();
+    let vals: Vec<_> = (1..=10).map(|g| Some(v3([if g == 6 { 9.0 } else { 1.0 }, g as f64, g as f64]))).collect();
     let s = select(&(1..=10).collect::<Vec<_>>(), &vals);
     assert_eq!((s.best_tov, s.best_tme, s.best_tem, s.conflict), (Some(6), Some(1), Some(1), true));
     assert!(s.verdict.contains("TOV favours grasp 6") && s.verdict.contains("effort grasp 1"));
     // Ties go to the lowest grasp number; failed runs take no part.
-    let s = select(&[4, 2, 7], &[Some([1.0, 1.0, 1.0]), Some([1.0, 1.0, 1.0]), None]);
+    let s = select(&[4, 2, 7], &[Some(v3([1.0, 1.0, 1.0])), Some(v3([1.0, 1.0, 1.0])), None]);
     assert_eq!((s.best_tov, s.best_tme, s.best_tem), (Some(2), Some(2), Some(2)));
-    assert_eq!(s.normalised[2], None);
+    assert_eq!(paper3(s.normalised[2]), None);
     // A tie in every objective, the larger grasp number seen first: the smaller wins, maximised or minimised.
-    let s = select(&[7, 3], &[Some([1.0, 2.0, 3.0]), Some([1.0, 2.0, 3.0])]);
+    let s = select(&[7, 3], &[Some(v3([1.0, 2.0, 3.0])), Some(v3([1.0, 2.0, 3.0]))]);
     assert_eq!((s.best_tov, s.best_tme, s.best_tem), (Some(3), Some(3), Some(3)));
-    let s = select(&[3, 7], &[Some([1.0, 2.0, 3.0]), Some([1.0, 2.0, 3.0])]);
+    let s = select(&[3, 7], &[Some(v3([1.0, 2.0, 3.0])), Some(v3([1.0, 2.0, 3.0]))]);
     assert_eq!((s.best_tov, s.best_tme, s.best_tem), (Some(3), Some(3), Some(3)));
     let s = select(&[1], &[None]);
     assert_eq!(s.best_tov, None);

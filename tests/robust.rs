@@ -8,7 +8,7 @@
 mod common;
 
 use common::{bin, repo};
-use postgrasp::metrics::selection::Objective;
+use postgrasp::metrics::objective::{Objective, Values};
 use postgrasp::metrics::stats::{cvar, kendall_tau_b, mean_std, quantile};
 use postgrasp::pipeline::robust::{robust_report, units, Feasibility, Raw, StudyContext, Unit, UnitResult};
 use postgrasp::planning::variation::{design, parse_vary, Spread, VaryKey};
@@ -125,7 +125,15 @@ fn a_half_turn_swaps_the_ends() {
 fn raw(v: Option<[f64; 3]>) -> Raw {
     Raw {
         status: if v.is_some() { "ok".into() } else { "ik_failed".into() },
-        values: v.map(|v| [v[0], v[1], v[2], f64::NAN, 1.0]),
+        values: v.map(|v| {
+            Values::from_fn(|o| match o {
+                Objective::Tov => v[0],
+                Objective::Tme => v[1],
+                Objective::Tem => v[2],
+                Objective::Grip => f64::NAN,
+                Objective::SafeTime => 1.0,
+            })
+        }),
     }
 }
 
@@ -408,7 +416,7 @@ fn the_paper_matched_scene_agrees_with_seven_claims() {
         limits: Default::default(),
     };
     let outcomes =
-        postgrasp::pipeline::evaluate_all(&inputs, postgrasp::metrics::selection::Norm::Integral, &|_, _| Ok(()))
+        postgrasp::pipeline::evaluate_all(&inputs, postgrasp::metrics::objective::Norm::Integral, &|_, _| Ok(()))
             .unwrap();
     let holds = claims
         .iter()
@@ -432,7 +440,7 @@ fn the_paper_matched_scene_agrees_with_seven_claims() {
         limits: Default::default(),
     };
     let outcomes =
-        postgrasp::pipeline::evaluate_all(&nominal, postgrasp::metrics::selection::Norm::Integral, &|_, _| Ok(()))
+        postgrasp::pipeline::evaluate_all(&nominal, postgrasp::metrics::objective::Norm::Integral, &|_, _| Ok(()))
             .unwrap();
     let holds = claims
         .iter()

@@ -16,7 +16,7 @@ use pyo3::types::PyDict;
 
 use postgrasp::error::Failure;
 use postgrasp::kinematics::ik::Integrator;
-use postgrasp::metrics::selection::{Norm, Objective};
+use postgrasp::metrics::objective::{Norm, Objective};
 use postgrasp::pipeline::setup::resolve_grasps;
 use postgrasp::pipeline::sweep::outcomes;
 use postgrasp::pipeline::{evaluate_run_with, interrupt, Detail, Inputs, Setup};
@@ -300,7 +300,7 @@ fn grasps_from_array(
 #[pyclass(module = "postgrasp._native")]
 struct Evaluation {
     runs: Vec<postgrasp::pipeline::RunResult>,
-    selection: postgrasp::metrics::selection::Selection,
+    selection: postgrasp::metrics::objective::Selection,
     joints: Vec<String>,
 }
 

@@ -57,13 +57,13 @@ pub fn merge(shards: &[PathBuf], out: &Path, quiet: bool) -> StudyResult<()> {
 
 /// `postgrasp reach`: the object positions from which every run is reachable, printed.
 pub fn reach(options: &study::ReachOptions) -> StudyResult<()> {
-    print!("{}", study::reach::run(options)?);
+    print!("{}", study::reach_table(options)?);
     Ok(())
 }
 
 /// `postgrasp dynamics`: a table of joint states through the dynamics.
 pub fn dynamics(options: &study::DynamicsOptions) -> StudyResult<()> {
-    let rows = study::dynamics::run(options)?;
+    let rows = study::write_dynamics(options)?;
     eprintln!("postgrasp dynamics: {rows} rows -> {}", options.output.display());
     Ok(())
 }

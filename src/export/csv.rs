@@ -6,7 +6,7 @@ use std::io::Write;
 
 use crate::export::fmt_f64;
 use crate::model::quaternion_w_positive;
-use crate::pipeline::selection::ParetoReport;
+use crate::pipeline::comparison::ParetoReport;
 use crate::pipeline::{RunResult, TaskOutcome};
 use crate::sim::{SimResult, SimSummary};
 use crate::spatial::Pose;
@@ -113,7 +113,9 @@ pub fn run_summary(w: &mut dyn Write, outcomes: &[TaskOutcome], joints: &[&str])
             match &r.metrics {
                 Some(m) => {
                     row.extend([m.h_tov, m.h_tme, m.h_tem, m.l2_tov, m.l2_tme, m.l2_tem].map(fmt_f64));
-                    row.extend(n.map_or(["".to_string(), "".to_string(), "".to_string()], |n| n.map(fmt_f64)));
+                    row.extend(n.map_or(["".to_string(), "".to_string(), "".to_string()], |n| {
+                        crate::metrics::objective::Objective::PAPER.map(|o| fmt_f64(n[o]))
+                    }));
                     row.push(fmt_f64(m.min_limit_margin));
                     row.push(m.min_limit_margin_joint.clone());
                     row.extend([opt(m.grip_force_max), opt(m.grip_margin)]);

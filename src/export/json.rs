@@ -4,7 +4,8 @@
 
 use serde::Serialize;
 
-use crate::metrics::selection::Norm;
+use crate::metrics::objective::Norm;
+use crate::metrics::objective::Objective::{Tem, Tme, Tov};
 use crate::model::quaternion_w_positive;
 use crate::pipeline::{Inputs, RunMetrics, RunStatus, TaskOutcome};
 
@@ -168,7 +169,7 @@ pub fn run_summary<'a>(
                 label: &r.label,
                 status: &r.status,
                 metrics: r.metrics.as_ref(),
-                normalised: n.map(|n| NormalisedSummary { tov: n[0], tme: n[1], tem: n[2] }),
+                normalised: n.map(|n| NormalisedSummary { tov: n[Tov], tme: n[Tme], tem: n[Tem] }),
                 peak_torque_fraction_by_joint: r
                     .metrics
                     .as_ref()

@@ -4,8 +4,8 @@
 
 use std::fmt::Write as _;
 
-use crate::metrics::selection::Norm;
-use crate::pipeline::selection::ParetoReport;
+use crate::metrics::objective::{Norm, Objective};
+use crate::pipeline::comparison::ParetoReport;
 use crate::pipeline::{Inputs, TaskOutcome};
 use crate::planning::Task;
 use crate::sim::{SimStatus, SimSummary};
@@ -85,9 +85,9 @@ pub fn tables(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm) -> String {
                         v[0],
                         v[1],
                         v[2],
-                        n[0],
-                        n[1],
-                        n[2],
+                        n[Objective::Tov],
+                        n[Objective::Tme],
+                        n[Objective::Tem],
                         m.min_limit_margin,
                         peak,
                         m.grip_margin.map_or("-".to_string(), |g| format!("{g:.2}")),

@@ -1,6 +1,7 @@
 //! Figures (plotters), each rendered twice from one drawing function: SVG (text
 //! as text) and PNG (text rasterised with the embedded DejaVu Sans).
 
+use crate::metrics::objective::{Objective, Values};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
@@ -170,14 +171,14 @@ impl Drawable for Heatmap<'_> {
 }
 
 /// The paper's Fig. 5: normalised TOV, joint effort and effective mass against grasp number.
-pub fn normalised_metrics(title: &str, grasps: &[usize], normalised: &[Option<[f64; 3]>]) -> Result<Figure, String> {
+pub fn normalised_metrics(title: &str, grasps: &[usize], normalised: &[Option<Values>]) -> Result<Figure, String> {
     render(&MetricsPlot { title, grasps, normalised })
 }
 
 struct MetricsPlot<'a> {
     title: &'a str,
     grasps: &'a [usize],
-    normalised: &'a [Option<[f64; 3]>],
+    normalised: &'a [Option<Values>],
 }
 
 impl Drawable for MetricsPlot<'_> {
@@ -192,7 +193,7 @@ impl Drawable for MetricsPlot<'_> {
             .normalised
             .iter()
             .flatten()
-            .flat_map(|v| v.iter().copied())
+            .flat_map(|v| Objective::PAPER.map(|o| v[o]))
             .filter(|x| x.is_finite())
             .fold(1.0f64, f64::min);
         let ymin = ((lo - 0.05) * 20.0).floor() / 20.0;
@@ -216,13 +217,14 @@ impl Drawable for MetricsPlot<'_> {
             .draw()
             .map_err(e)?;
         let series = [
-            ("H_TOV (manipulability, higher is better)", 0usize, RGBColor(0, 150, 0)),
-            ("H_TME (joint effort)", 1, RGBColor(20, 60, 220)),
-            ("H_TEM (effective mass)", 2, RGBColor(210, 30, 30)),
+            ("H_TOV (manipulability, higher is better)", Objective::Tov),
+            ("H_TME (joint effort)", Objective::Tme),
+            ("H_TEM (effective mass)", Objective::Tem),
         ];
-        for (label, k, colour) in series {
+        for (label, o) in series {
+            let colour = objective_colour(o);
             let pts: Vec<(f64, f64)> =
-                self.grasps.iter().zip(self.normalised).filter_map(|(&g, v)| v.map(|v| (g as f64, v[k]))).collect();
+                self.grasps.iter().zip(self.normalised).filter_map(|(&g, v)| v.map(|v| (g as f64, v[o]))).collect();
             chart
                 .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
                 .map_err(e)?
@@ -594,14 +596,19 @@ impl Drawable for GraspViews<'_> {
     }
 }
 
-/// The colour of an objective in the robust figures.
-fn objective_colour(name: &str) -> RGBColor {
-    match name {
-        "tov" => RGBColor(0, 150, 0),
-        "tme" => RGBColor(20, 60, 220),
-        "tem" => RGBColor(210, 30, 30),
-        _ => RGBColor(140, 70, 170),
+/// The colour of an objective in every figure.
+fn objective_colour(o: Objective) -> RGBColor {
+    match o {
+        Objective::Tov => RGBColor(0, 150, 0),
+        Objective::Tme => RGBColor(20, 60, 220),
+        Objective::Tem => RGBColor(210, 30, 30),
+        Objective::Grip | Objective::SafeTime => RGBColor(140, 70, 170),
     }
+}
+
+/// The colour of an objective named in a report's map (every name there is one's).
+fn named_colour(name: &str) -> RGBColor {
+    name.parse().map_or(RGBColor(140, 70, 170), objective_colour)
 }
 
 /// Probability of being the best grasp, per grasp and objective (grouped bars),
@@ -654,7 +661,7 @@ impl Drawable for PBest<'_> {
             .map_err(e)?;
         let w = 0.8 / names.len().max(1) as f64;
         for (j, name) in names.iter().enumerate() {
-            let colour = objective_colour(name);
+            let colour = named_colour(name);
             let bars = grasps.iter().enumerate().map(|(i, g)| {
                 let x0 = i as f64 - 0.4 + j as f64 * w;
                 Rectangle::new([(x0, 0.0), (x0 + w * 0.9, g.p_best[name])], colour.filled())
@@ -750,7 +757,7 @@ impl Drawable for Spread<'_> {
                 .axis_desc_style((FONT, 15))
                 .draw()
                 .map_err(e)?;
-            let colour = objective_colour(name);
+            let colour = named_colour(name);
             for (i, g) in grasps.iter().enumerate() {
                 let m = &g.metrics[name];
                 let x = i as f64;

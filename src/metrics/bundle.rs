@@ -14,7 +14,7 @@ use crate::spatial::Pose;
 
 /// Per-waypoint metric bundle at the grasp frame (LOCAL_WORLD_ALIGNED).
 #[derive(Clone, Debug)]
-pub struct WaypointMetrics {
+pub struct WaypointBundle {
     /// `base_from_frame`.
     pub pose: Pose,
     /// Inverse dynamics `τ = RNEA(q, v, a)` of the chain as given (payload included if attached), N·m.
@@ -93,9 +93,9 @@ pub fn waypoint_bundle(
     a: &[f64],
     frame: usize,
     u: &Vector6<f64>,
-) -> WaypointMetrics {
+) -> WaypointBundle {
     let s = waypoint_scalars(chain, data, q, v, a, frame, u);
-    WaypointMetrics {
+    WaypointBundle {
         pose: s.pose,
         effort: s.effort,
         tau: data.tau.clone(),

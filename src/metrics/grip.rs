@@ -122,7 +122,7 @@ pub fn uniform_patch_radius(a: f64, b: f64) -> f64 {
 /// object's inertia, where the grasp frame sits on it, gravity and the squeeze
 /// force available.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct GripModel {
+pub struct GripProblem {
     /// The pads' contact at this grasp.
     pub contact: PadContact,
     /// Object mass (kg).
@@ -137,7 +137,7 @@ pub struct GripModel {
     pub available: f64,
 }
 
-impl GripModel {
+impl GripProblem {
     /// The squeeze force the grasp needs with the object at `base_from_object`
     /// moving as `motion` (N).
     #[must_use]

@@ -1,15 +1,16 @@
 //! The paper's post-grasp metrics, pointwise ([`pointwise`]) and bundled per
-//! waypoint ([`bundle`]); the grip objective ([`grip`]); comparing grasps
-//! ([`selection`], [`pareto`]).
+//! waypoint ([`bundle`]); the grip objective ([`grip`]); the objectives, their
+//! values and costs, and the paper's comparison ([`objective`]); the Pareto
+//! front ([`pareto`]).
 
 pub mod bundle;
 pub mod grip;
+pub mod objective;
 pub mod pareto;
 pub mod pointwise;
 pub mod safety;
-pub mod selection;
 pub mod stats;
 
-pub use bundle::{waypoint_bundle, waypoint_scalars, WaypointMetrics, WaypointScalars};
-pub use grip::{GripModel, ObjectMotion, PadContact};
+pub use bundle::{waypoint_bundle, waypoint_scalars, WaypointBundle, WaypointScalars};
+pub use grip::{GripProblem, ObjectMotion, PadContact};
 pub use pointwise::{effective_mass, tov_a2};

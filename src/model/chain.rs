@@ -15,7 +15,7 @@ use std::collections::HashMap;
 use nalgebra::{Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::error::{Error, Result};
-use crate::model::urdf::{check_inertia, JointKind, Limit, RobotTree};
+use crate::model::urdf::{check_inertia, JointKind, JointLimit, RobotTree};
 use crate::spatial::{Force, Motion, Pose, SpatialInertia};
 
 /// Standard gravity in the base frame (m/s²).
@@ -47,7 +47,7 @@ pub struct Body {
     /// Composite inertia of the merged links, in the body frame.
     pub inertia: SpatialInertia,
     /// Limits; continuous joints get ±∞ position limits.
-    pub limit: Limit,
+    pub limit: JointLimit,
     /// Viscous damping from the URDF (used only when [`Chain::joint_damping`] is on).
     pub damping: f64,
     /// URDF links merged into this body.
@@ -551,14 +551,14 @@ impl Cut<'_> {
             .filter(|&&j| coordinate[j].is_some())
             .map(|&j| {
                 let joint = &tree.joints[j];
-                let limit = joint.limit.unwrap_or(Limit {
+                let limit = joint.limit.unwrap_or(JointLimit {
                     lower: f64::NEG_INFINITY,
                     upper: f64::INFINITY,
                     effort: f64::INFINITY,
                     velocity: f64::INFINITY,
                 });
                 let limit = if joint.kind == JointKind::Continuous {
-                    Limit { lower: f64::NEG_INFINITY, upper: f64::INFINITY, ..limit }
+                    JointLimit { lower: f64::NEG_INFINITY, upper: f64::INFINITY, ..limit }
                 } else {
                     limit
                 };

@@ -9,4 +9,4 @@ pub use chain::{
     gravity_if, quaternion_w_positive, Body, Chain, ChainOptions, Frame, LimitKind, Payload, STANDARD_GRAVITY,
 };
 pub use data::Data;
-pub use urdf::{Geometry, Joint, JointKind, Limit, Link, RobotTree, Shape, TreeStep};
+pub use urdf::{Geometry, Joint, JointKind, JointLimit, Link, RobotTree, Shape, TreeStep};

@@ -50,7 +50,7 @@ pub enum JointKind {
 /// Position, velocity and effort limits of a joint (SI units: rad or m, rad/s
 /// or m/s, N·m or N).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Limit {
+pub struct JointLimit {
     /// Lower position limit.
     pub lower: f64,
     /// Upper position limit.
@@ -61,7 +61,7 @@ pub struct Limit {
     pub velocity: f64,
 }
 
-impl Limit {
+impl JointLimit {
     /// Distance of `x` to the nearer position limit (negative outside the range).
     #[must_use]
     pub fn position_margin(&self, x: f64) -> f64 {
@@ -85,7 +85,7 @@ pub struct Joint {
     /// Unit axis in the joint frame.
     pub axis: Unit<Vector3<f64>>,
     /// `None` for fixed, continuous, floating and planar joints without `<limit>`.
-    pub limit: Option<Limit>,
+    pub limit: Option<JointLimit>,
     /// Viscous damping coefficient from `<dynamics damping>` (N·m·s/rad), 0 if absent.
     pub damping: f64,
     /// `(master joint, multiplier, offset)` from `<mimic>`.
@@ -734,7 +734,7 @@ fn shape(node: Node, rgba: Option<[f64; 4]>) -> std::result::Result<Shape, Strin
 
 /// A joint's `<limit>`: required for revolute and prismatic joints (with at
 /// least `velocity`; `lower`, `upper` and `effort` default to 0), optional otherwise.
-fn joint_limit(kind: JointKind, node: Option<Node>) -> std::result::Result<Option<Limit>, String> {
+fn joint_limit(kind: JointKind, node: Option<Node>) -> std::result::Result<Option<JointLimit>, String> {
     let Some(l) = node else {
         if matches!(kind, JointKind::Revolute | JointKind::Prismatic) {
             return Err(format!("a {kind:?} joint needs a <limit> element").to_lowercase());
@@ -755,7 +755,7 @@ fn joint_limit(kind: JointKind, node: Option<Node>) -> std::result::Result<Optio
     if effort < 0.0 || velocity < 0.0 {
         return Err(format!("effort {effort} and velocity {velocity} limits must not be negative"));
     }
-    Ok(Some(Limit { lower, upper, effort, velocity }))
+    Ok(Some(JointLimit { lower, upper, effort, velocity }))
 }
 
 /// A joint's unit axis (any axis for a fixed joint; a moving one needs a non-zero axis).

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::metrics::selection::Objective;
+use crate::metrics::objective::Objective;
 use crate::pipeline::robust::{best_of, Unit, UnitResult};
 use crate::planning::{Grasp, Task};
 

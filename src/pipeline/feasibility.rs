@@ -134,7 +134,7 @@ impl Rejection {
 }
 
 /// The table as a box and the gripper's parts wide open, for the table checks.
-pub struct Geometry {
+pub struct TableClearance {
     table: (BoxShape, Pose),
     open: [GripperPart; 3],
 }
@@ -143,13 +143,13 @@ fn shape(part: &GripperPart) -> BoxShape {
     BoxShape { half_extents: part.half_extents }
 }
 
-impl Geometry {
+impl TableClearance {
     /// The scene's table and gripper.
     #[must_use]
-    pub fn new(setup: &Setup) -> Geometry {
+    pub fn new(setup: &Setup) -> TableClearance {
         let t = &setup.scene.table;
         let tpose = Pose::from_parts(nalgebra::Translation3::from(t.position), nalgebra::Rotation3::identity());
-        Geometry {
+        TableClearance {
             table: (BoxShape { half_extents: t.size / 2.0 }, tpose),
             open: setup.scene.gripper.parts(setup.scene.gripper.max_opening),
         }
@@ -181,7 +181,7 @@ impl Geometry {
 /// The checks that need no path: the opening range, the gripper inside the
 /// object, and the gripper inside the table at the grasp (the object standing where the scene puts it).
 #[must_use]
-pub fn check_grasp_geometry(setup: &Setup, geometry: &Geometry, grasp: &Grasp) -> Option<Rejection> {
+pub fn check_grasp_geometry(setup: &Setup, geometry: &TableClearance, grasp: &Grasp) -> Option<Rejection> {
     let g = &setup.scene.gripper;
     let size = setup.scene.object.size;
     let width = grasp.closing_width(&size);
@@ -211,7 +211,7 @@ pub fn check_grasp_geometry(setup: &Setup, geometry: &Geometry, grasp: &Grasp) -
 #[must_use]
 pub fn check_run(
     setup: &Setup,
-    geometry: &Geometry,
+    geometry: &TableClearance,
     task: &Task,
     grasp: &Grasp,
     result: &RunResult,
@@ -318,12 +318,12 @@ pub struct CandidateOutcome {
     pub rejection: Option<Rejection>,
 }
 
-/// Geometry checks, then the pipeline, then the checks along its path. Metrics
+/// TableClearance checks, then the pipeline, then the checks along its path. Metrics
 /// are kept for runs rejected by velocity, torque or table, so they can be compared.
 /// [`crate::error::Error::Interrupted`] once Ctrl-C or SIGTERM asked to stop.
 pub fn evaluate_candidate(
     setup: &Setup,
-    geometry: &Geometry,
+    geometry: &TableClearance,
     task: &Task,
     grasp: &Grasp,
 ) -> Result<CandidateOutcome, crate::error::Error> {

@@ -1,18 +1,18 @@
 //! The paper pipeline above the analytic core: the loaded inputs ([`setup`]),
 //! the way to the grasp ([`approach`]), one analytic (task, grasp) run
 //! ([`run`]) and how it ended ([`status`]), a candidate's feasibility
-//! ([`feasibility`]), candidates compared on one task ([`selection`]), the
+//! ([`feasibility`]), candidates compared on one task ([`comparison`]), the
 //! task x grasp sweep ([`sweep`]), a user's table of joint states ([`states`])
 //! and cooperative
 //! interruption ([`interrupt`]).
 
 pub mod approach;
 pub mod claims;
+pub mod comparison;
 pub mod feasibility;
 pub mod interrupt;
 pub mod robust;
 pub mod run;
-pub mod selection;
 pub mod setup;
 pub mod states;
 pub mod status;

@@ -38,8 +38,8 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::metrics::objective::{best, largest, Objective, Values};
 use crate::metrics::pareto::pareto_ranks;
-use crate::metrics::selection::Objective;
 use crate::metrics::stats::{cvar, kendall_tau_b, mean_std, quantile};
 use crate::planning::variation::{design, dimensions, variant_at, Spread, Variant, Vary};
 
@@ -60,8 +60,8 @@ pub enum Feasibility {
 pub struct Raw {
     /// `ok` or the first failed check's label.
     pub status: String,
-    /// `[H_TOV, H_TME, H_TEM, grip load, safe_time]` when feasible (grip load NaN without a grip model).
-    pub values: Option<[f64; 5]>,
+    /// Every objective's value when feasible (grip load NaN without a grip model).
+    pub values: Option<Values>,
 }
 
 /// One unit's results: `[task][grasp]`.
@@ -275,48 +275,19 @@ pub fn in_objective_order<V>(map: &BTreeMap<String, V>) -> Vec<String> {
     Objective::ALL.iter().map(|o| o.name().to_string()).filter(|n| map.contains_key(n)).collect()
 }
 
-fn index(o: Objective) -> usize {
-    match o {
-        Objective::Tov => 0,
-        Objective::Tme => 1,
-        Objective::Tem => 2,
-        Objective::Grip => 3,
-        Objective::SafeTime => 4,
-    }
-}
-
 /// Normalised costs of the feasible grasps of one unit for `objectives`, `None` for infeasible ones.
 fn costs(raw: &[Raw], objectives: &[Objective]) -> Vec<Option<Vec<f64>>> {
-    let max: Vec<f64> = objectives
-        .iter()
-        .map(|&o| raw.iter().filter_map(|r| r.values.map(|v| v[index(o)])).fold(0.0f64, f64::max).max(1e-300))
-        .collect();
+    let max: Vec<f64> =
+        objectives.iter().map(|&o| largest(raw.iter().filter_map(|r| r.values.map(|v| v[o])))).collect();
     raw.iter()
-        .map(|r| {
-            r.values.map(|v| {
-                objectives
-                    .iter()
-                    .zip(&max)
-                    .map(|(&o, m)| if o.maximised() { 1.0 - v[index(o)] / m } else { v[index(o)] / m })
-                    .collect()
-            })
-        })
+        .map(|r| r.values.map(|v| objectives.iter().zip(&max).map(|(&o, &m)| o.cost(v[o], m)).collect()))
         .collect()
 }
 
 /// The best grasps of one unit for objective `o` (several on ties), by position.
 #[must_use]
 pub fn best_of(raw: &[Raw], o: Objective) -> Vec<usize> {
-    let vals: Vec<(usize, f64)> = raw
-        .iter()
-        .enumerate()
-        .filter_map(|(i, r)| r.values.map(|v| (i, v[index(o)])))
-        .filter(|(_, x)| !x.is_nan())
-        .collect();
-    let Some(top) = vals.iter().map(|(_, x)| *x).reduce(|a, b| if o.maximised() { a.max(b) } else { a.min(b) }) else {
-        return Vec::new();
-    };
-    vals.iter().filter(|(_, x)| *x == top).map(|(i, _)| *i).collect()
+    best(o, raw.iter().enumerate().filter_map(|(i, r)| r.values.map(|v| (i, v[o]))))
 }
 
 /// τ-b of objective `o` between two units over the grasps feasible in both.
@@ -324,7 +295,7 @@ fn tau(a: &[Raw], b: &[Raw], o: Objective) -> f64 {
     let (x, y): (Vec<f64>, Vec<f64>) = a
         .iter()
         .zip(b)
-        .filter_map(|(p, q)| Some((p.values?[index(o)], q.values?[index(o)])))
+        .filter_map(|(p, q)| Some((p.values?[o], q.values?[o])))
         .filter(|(p, q)| !p.is_nan() && !q.is_nan())
         .unzip();
     kendall_tau_b(&x, &y)
@@ -400,7 +371,7 @@ pub fn robust_report(ctx: &StudyContext, results: &[UnitResult]) -> RobustReport
             let metric_stats = metrics
                 .iter()
                 .map(|&o| {
-                    let x: Vec<f64> = samples.iter().filter_map(|s| s[g].values.map(|v| v[index(o)])).collect();
+                    let x: Vec<f64> = samples.iter().filter_map(|s| s[g].values.map(|v| v[o])).collect();
                     (o.name().to_string(), Spread5::of(&x))
                 })
                 .collect();
@@ -410,7 +381,7 @@ pub fn robust_report(ctx: &StudyContext, results: &[UnitResult]) -> RobustReport
                 nominal_status: nominal[g].status.clone(),
                 nominal: nominal[g]
                     .values
-                    .map(|v| metrics.iter().map(|&o| (o.name().to_string(), v[index(o)])).collect())
+                    .map(|v| metrics.iter().map(|&o| (o.name().to_string(), v[o])).collect())
                     .unwrap_or_default(),
                 metrics: metric_stats,
                 p_infeasible: by_status.values().fold(0.0, |a, b| a + b),
@@ -531,13 +502,13 @@ pub fn evaluate_units(
 ) -> Result<Vec<UnitResult>, crate::error::Error> {
     use rayon::prelude::*;
     if feasibility == Feasibility::Filter {
-        base.scene.require_gripper(crate::pipeline::selection::FILTER_NEEDS)?;
+        base.scene.require_gripper(crate::pipeline::comparison::FILTER_NEEDS)?;
     }
     let worlds: Vec<_> = selected
         .iter()
         .map(|&u| {
             let (s, t) = base.varied(&units[u].variant(), tasks);
-            let g = crate::pipeline::feasibility::Geometry::new(&s);
+            let g = crate::pipeline::feasibility::TableClearance::new(&s);
             (s, t, g)
         })
         .collect();
@@ -561,7 +532,7 @@ pub fn evaluate_units(
 
 fn raw_outcome(
     setup: &crate::pipeline::Setup,
-    geometry: &crate::pipeline::feasibility::Geometry,
+    geometry: &crate::pipeline::feasibility::TableClearance,
     task: &crate::planning::Task,
     grasp: &crate::planning::Grasp,
     feasibility: Feasibility,
@@ -569,9 +540,7 @@ fn raw_outcome(
     if crate::pipeline::interrupt::requested() {
         return Err(crate::error::Error::Interrupted);
     }
-    let values = |m: &crate::pipeline::RunMetrics| {
-        [m.h_tov, m.h_tme, m.h_tem, m.grip_margin.map_or(f64::NAN, |g| 1.0 / g), m.safe_time]
-    };
+    let values = |m: &crate::pipeline::RunMetrics| m.values(crate::metrics::objective::Norm::Integral);
     Ok(match feasibility {
         Feasibility::Filter => {
             let o = crate::pipeline::feasibility::evaluate_candidate(setup, geometry, task, grasp)?;

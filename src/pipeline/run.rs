@@ -4,13 +4,14 @@
 //! with the object attached as payload. Failures are results with a status,
 //! never panics.
 
+use crate::metrics::objective::{Norm, Objective, Values};
 use nalgebra::Vector6;
 use serde::Serialize;
 
 use crate::error::Error;
 use crate::kinematics::ik::{follow_path, JointTrajectory, PathProblem};
 use crate::metrics::safety::v_max_over;
-use crate::metrics::{waypoint_scalars, GripModel, ObjectMotion};
+use crate::metrics::{waypoint_scalars, GripProblem, ObjectMotion};
 use crate::model::{Chain, Data, LimitKind};
 use crate::pipeline::interrupt;
 use crate::pipeline::setup::Setup;
@@ -86,6 +87,26 @@ pub struct RunMetrics {
     pub safe_time: f64,
     /// The smallest `v_max` along the path (m/s).
     pub min_v_max: f64,
+}
+
+impl RunMetrics {
+    /// Its value of every objective, by `norm` for the paper's three: the
+    /// integrals or their L2 norms; the grip load (largest needed squeeze
+    /// force over the available one, NaN without a grip model); the shortest
+    /// duration within the permissible speed.
+    #[must_use]
+    pub fn values(&self, norm: Norm) -> Values {
+        Values::from_fn(|o| match (o, norm) {
+            (Objective::Tov, Norm::Integral) => self.h_tov,
+            (Objective::Tme, Norm::Integral) => self.h_tme,
+            (Objective::Tem, Norm::Integral) => self.h_tem,
+            (Objective::Tov, Norm::L2) => self.l2_tov,
+            (Objective::Tme, Norm::L2) => self.l2_tme,
+            (Objective::Tem, Norm::L2) => self.l2_tem,
+            (Objective::Grip, _) => self.grip_margin.map_or(f64::NAN, |g| 1.0 / g),
+            (Objective::SafeTime, _) => self.safe_time,
+        })
+    }
 }
 
 /// Result of one run.
@@ -218,7 +239,7 @@ pub fn evaluate_run_with(setup: &Setup, task: &Task, grasp: &Grasp, detail: Deta
 /// What a run evaluates besides the paper's metrics.
 #[derive(Clone, Copy)]
 struct Extras<'a> {
-    grip: Option<&'a GripModel>,
+    grip: Option<&'a GripProblem>,
     safety: &'a crate::planning::scene::Safety,
 }
 

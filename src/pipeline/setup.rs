@@ -7,7 +7,7 @@ use nalgebra::{Rotation3, Vector3};
 
 use crate::error::{BadInput, Error};
 use crate::metrics::grip::corner_radius;
-use crate::metrics::{GripModel, PadContact};
+use crate::metrics::{GripProblem, PadContact};
 use crate::model::{gravity_if, Chain, ChainOptions, Payload, RobotTree};
 use crate::planning::candidates::{load_candidate_file, pick};
 use crate::planning::variation::Variant;
@@ -112,11 +112,11 @@ impl Setup {
     /// torsion radius is that of rapier's four-corner contact on the pad-object
     /// overlap ([`crate::metrics::grip::corner_radius`]).
     #[must_use]
-    pub fn grip_model(&self, grasp: &Grasp) -> Option<GripModel> {
+    pub fn grip_model(&self, grasp: &Grasp) -> Option<GripProblem> {
         let (available, friction) = self.scene.gripper.grip()?;
         let o = &self.scene.object;
         let patch = self.scene.gripper.patch(grasp, &o.size)?;
-        Some(GripModel {
+        Some(GripProblem {
             contact: PadContact {
                 friction,
                 torsion_radius: corner_radius(patch.side_x, patch.side_z),

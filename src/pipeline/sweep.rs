@@ -3,7 +3,7 @@
 
 use rayon::prelude::*;
 
-use crate::metrics::selection::{select, Norm, Objectives, Selection};
+use crate::metrics::objective::{select, Norm, Selection, Values};
 use crate::pipeline::run::{evaluate_run, RunResult};
 use crate::pipeline::setup::Inputs;
 use crate::pipeline::status::RunStatus;
@@ -30,14 +30,11 @@ pub fn any_interrupted(outcomes: &[TaskOutcome]) -> bool {
 
 /// The objective values of a run that succeeded, by `norm`.
 #[must_use]
-pub fn objectives(r: &RunResult, norm: Norm) -> Option<Objectives> {
+pub fn objectives(r: &RunResult, norm: Norm) -> Option<Values> {
     if r.status != RunStatus::Ok {
         return None;
     }
-    r.metrics.as_ref().map(|m| match norm {
-        Norm::Integral => [m.h_tov, m.h_tme, m.h_tem],
-        Norm::L2 => [m.l2_tov, m.l2_tme, m.l2_tem],
-    })
+    r.metrics.as_ref().map(|m| m.values(norm))
 }
 
 /// Evaluate every (task, grasp) in parallel, keeping every waypoint; results in
@@ -80,7 +77,7 @@ pub fn outcomes(inputs: &Inputs, results: Vec<RunResult>, norm: Norm) -> Vec<Tas
     for task in &inputs.tasks {
         let runs: Vec<RunResult> = it.by_ref().take(inputs.grasps.len()).collect();
         let numbers: Vec<usize> = runs.iter().map(|r| r.grasp).collect();
-        let values: Vec<Option<Objectives>> = runs.iter().map(|r| objectives(r, norm)).collect();
+        let values: Vec<Option<Values>> = runs.iter().map(|r| objectives(r, norm)).collect();
         let selection = select(&numbers, &values);
         out.push(TaskOutcome { task, runs, selection });
     }

@@ -27,11 +27,20 @@ pub struct PayloadBox {
     pub rpy: [f64; 3],
 }
 
+/// One of Baxter's two arms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BaxterArm {
+    /// `base -> left_gripper`.
+    Left,
+    /// `base -> right_gripper`.
+    Right,
+}
+
 /// Which chain of the URDF.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum ChainSpec {
-    /// Baxter's arm: `base -> left_gripper` (true) or `base -> right_gripper`.
-    BaxterArm(bool),
+    /// Baxter's arm: `base -> left_gripper` or `base -> right_gripper`.
+    Baxter(BaxterArm),
     /// `base` (default: the URDF's root link) to `tip`.
     BaseTip {
         /// The base link.
@@ -80,13 +89,13 @@ pub fn check_output_dir(path: &std::path::Path) -> Result<(), BadInput> {
 const CELLS_PER_CHUNK: u64 = 1 << 18;
 
 /// Run `dynamics`; returns the number of rows written.
-pub fn run(opts: &DynamicsOptions) -> StudyResult<usize> {
+pub fn write_dynamics(opts: &DynamicsOptions) -> StudyResult<usize> {
     check_output_dir(&opts.output)?;
     crate::input::check_input_file(&opts.input, opts.limits.state_file_bytes, opts.limits.allow_large)?;
     let tree = RobotTree::from_file(&opts.urdf)?;
     let (base, tip) = match &opts.chain {
-        ChainSpec::BaxterArm(left) => {
-            ("base".to_string(), if *left { "left_gripper" } else { "right_gripper" }.to_string())
+        ChainSpec::Baxter(arm) => {
+            ("base".to_string(), if *arm == BaxterArm::Left { "left_gripper" } else { "right_gripper" }.to_string())
         }
         ChainSpec::BaseTip { base, tip } => {
             (base.clone().unwrap_or_else(|| tree.links[tree.root].name.clone()), tip.clone())

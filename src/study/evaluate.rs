@@ -11,7 +11,7 @@ use super::{
 };
 use crate::error::{Interrupted, StudyResult};
 use crate::export::{csv, json, markdown, plots};
-use crate::metrics::selection::Norm;
+use crate::metrics::objective::Norm;
 use crate::output::{write_atomic, write_bytes};
 use crate::pipeline::sweep::{any_interrupted, evaluate_pairs, outcomes};
 use crate::pipeline::{Inputs, RunResult, RunStatus, TaskOutcome};

@@ -3,7 +3,8 @@
 //! [`Study::prepare`], [`Study::evaluate`] of some units and [`Study::finish`]
 //! from every unit's result. [`run`] is the one sequence every study goes
 //! through (output folder, progress, interruption, a shard file or the
-//! outputs), and [`merge`] the one way back from shard files ([`shard`]).
+//! outputs), and [`merge`] the one way back from shard files (one per
+//! [`Shard`], format [`SHARD_FORMAT`]).
 //!
 //! | study | units | shards |
 //! |---|---|---|
@@ -14,8 +15,8 @@
 //! | [`Robustness`] (`robust`, its claims) | scene variants | yes |
 //!
 //! Two smaller jobs live here too, as plain functions: the reach scan
-//! ([`reach::scan`]) and a table of joint states through the dynamics
-//! ([`dynamics::run`]).
+//! ([`scan_reach`]) and a table of joint states through the dynamics
+//! ([`write_dynamics`]).
 
 pub(crate) mod dynamics;
 pub(crate) mod evaluate;
@@ -30,12 +31,12 @@ use std::path::{Path, PathBuf};
 
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 
-pub use dynamics::{check_output_dir, ChainSpec, DynamicsOptions, PayloadBox};
+pub use dynamics::{check_output_dir, write_dynamics, BaxterArm, ChainSpec, DynamicsOptions, PayloadBox};
 pub use evaluate::{EvaluateRequest, Evaluation};
 pub use pareto::{Comparison, ParetoRequest};
-pub use reach::{ReachCell, ReachOptions};
+pub use reach::{reach_table, scan_reach, ReachCell, ReachOptions};
 pub use robust::{RobustRequest, Robustness};
-pub use shard::{read_verified, Shard};
+pub use shard::{read_verified, Shard, FORMAT as SHARD_FORMAT};
 pub use simulate::{SimOutputs, SimulateRequest, Simulated, Simulation};
 pub use sweep::{Sweep, SweepRequest, SweepUnit};
 
@@ -331,8 +332,8 @@ fn input_digests(
 }
 
 /// The grip objective needs the scene's grip model (`[gripper]` force and friction).
-fn check_grip_objective(objectives: &[crate::metrics::selection::Objective], inputs: &Inputs) -> Result<(), BadInput> {
-    if objectives.contains(&crate::metrics::selection::Objective::Grip) && inputs.setup.scene.gripper.grip().is_none() {
+fn check_grip_objective(objectives: &[crate::metrics::objective::Objective], inputs: &Inputs) -> Result<(), BadInput> {
+    if objectives.contains(&crate::metrics::objective::Objective::Grip) && inputs.setup.scene.gripper.grip().is_none() {
         let names = objectives.iter().map(|o| o.name()).collect::<Vec<_>>().join(",");
         return Err(BadInput(format!(
             "--objectives {names}: the grip objective needs [gripper] force and friction in the scene {}",

@@ -1,5 +1,5 @@
 //! `postgrasp pareto`: the grasp candidates of one task compared as a
-//! three-objective problem ([`crate::pipeline::selection`]): the scene's
+//! three-objective problem ([`crate::pipeline::comparison`]): the scene's
 //! grasps, the dense set of its `[grasp_space]`, or a candidate file, each
 //! through the feasibility filter. Writes the report as JSON and CSV, three
 //! figures, and prints it.
@@ -12,10 +12,10 @@ use super::{check_grip_objective, drawn, pretty, write_figure, Console, Prepared
 use crate::error::{BadInput, StudyResult};
 use crate::export::{csv, markdown, plots};
 use crate::kinematics::ik::Integrator;
-use crate::metrics::selection::{check_weights, Objective};
+use crate::metrics::objective::{check_weights, Objective};
 use crate::output::{write_atomic, write_bytes};
+use crate::pipeline::comparison::{evaluate_candidates, pareto_report, ParetoReport, ReportContext};
 use crate::pipeline::feasibility::CandidateOutcome;
-use crate::pipeline::selection::{evaluate_candidates, pareto_report, ParetoReport, ReportContext};
 use crate::planning::Grasp;
 
 /// Everything that decides `pareto`'s outputs (what every shard of a split shares).
@@ -55,7 +55,7 @@ impl Study for Comparison {
         if let Some(i) = request.integrator {
             inputs.setup.scene.ik.integrator = i;
         }
-        inputs.setup.scene.require_gripper(crate::pipeline::selection::FILTER_NEEDS)?;
+        inputs.setup.scene.require_gripper(crate::pipeline::comparison::FILTER_NEEDS)?;
         check_grip_objective(&request.objectives, inputs)?;
         Ok(Comparison { base, weights })
     }

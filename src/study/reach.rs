@@ -47,7 +47,7 @@ pub struct ReachCell {
 }
 
 /// Scan the grid: every cell's worst margin, and the printed table.
-pub fn scan(args: &ReachOptions) -> StudyResult<(Vec<ReachCell>, String)> {
+pub fn scan_reach(args: &ReachOptions) -> StudyResult<(Vec<ReachCell>, String)> {
     if !(args.step.is_finite() && args.step > 0.0 && args.span.is_finite() && args.span >= 0.0) {
         return Err(BadInput(format!(
             "--step must be positive and --span non-negative, got {:?} and {:?}",
@@ -163,8 +163,8 @@ pub fn scan(args: &ReachOptions) -> StudyResult<(Vec<ReachCell>, String)> {
 }
 
 /// Run `reach`: the printed table of a complete scan.
-pub fn run(args: &ReachOptions) -> StudyResult<String> {
-    let (cells, text) = scan(args)?;
+pub fn reach_table(args: &ReachOptions) -> StudyResult<String> {
+    let (cells, text) = scan_reach(args)?;
     let n = (args.span / args.step + 1e-9).floor() as usize;
     let total = (2 * n + 1) * (2 * n + 1);
     if cells.len() < total || cells.iter().any(|c| c.interrupted) {

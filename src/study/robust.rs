@@ -14,7 +14,7 @@ use super::{check_grip_objective, drawn, pretty, write_figure, Console, Prepared
 use crate::error::{BadInput, StudyResult};
 use crate::export::{csv, plots};
 use crate::kinematics::ik::Integrator;
-use crate::metrics::selection::{check_weights, Objective};
+use crate::metrics::objective::{check_weights, Objective};
 use crate::output::{write_atomic, write_bytes};
 use crate::pipeline::claims::{claims_report, Claim, ClaimsFile};
 use crate::pipeline::robust::{
@@ -100,7 +100,7 @@ impl Study for Robustness {
         let limits = runs.limits();
         inputs.setup.scene.ik.integrator = request.integrator.unwrap_or(Integrator::Taylor);
         if request.feasibility == Feasibility::Filter {
-            inputs.setup.scene.require_gripper(crate::pipeline::selection::FILTER_NEEDS)?;
+            inputs.setup.scene.require_gripper(crate::pipeline::comparison::FILTER_NEEDS)?;
         }
         let vary = parse_vary(&request.vary).map_err(|e| BadInput(format!("--vary: {e}")))?;
         if vary.iter().any(|v| v.key == crate::planning::variation::VaryKey::TaskTimeLaw) {

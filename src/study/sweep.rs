@@ -12,7 +12,7 @@ use super::simulate::{simulate_all, write_layout, write_simulation_report, SimOu
 use super::{finish_gates, gate_spec, shard, Console, GateSource, Gates, Prepared, RunSet, Shard, Study};
 use crate::error::{BadInput, Interrupted, StudyResult};
 use crate::export::markdown;
-use crate::metrics::selection::Norm;
+use crate::metrics::objective::Norm;
 use crate::output::write_bytes;
 use crate::pipeline::sweep::{any_interrupted, evaluate_pairs, outcomes};
 use crate::pipeline::RunResult;

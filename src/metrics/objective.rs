@@ -1,10 +1,15 @@
-//! Comparing grasps on one task: the paper's normalisation, the best grasp per
-//! objective, and whether the objectives conflict.
+//! The objectives a grasp is compared on and the one shape of their values
+//! ([`Values`], indexed by [`Objective`]); the one normalisation (a value over
+//! the largest of its set), the one cost (the normalised value, or one minus
+//! it for the maximised TOV) and the one best-of; and the paper's comparison
+//! of one task's grasps ([`select`]): the best grasp per objective and whether
+//! the objectives conflict. A new objective is one arm of [`Objective`] plus
+//! its metric.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Which scalar of a metric the comparison uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Norm {
     /// `∫ f ds` (the paper's equations).
@@ -15,7 +20,7 @@ pub enum Norm {
 
 /// An objective a grasp is compared on, by its name everywhere (`--objectives`,
 /// reports, CSV columns).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Objective {
     /// Task-oriented velocity manipulability `H_TOV` (maximised).
@@ -53,6 +58,28 @@ impl Objective {
     #[must_use]
     pub fn maximised(self) -> bool {
         self == Objective::Tov
+    }
+
+    /// The minimised cost of value `v` in a set whose largest value is `max`:
+    /// [`normalised`], or one minus it for a maximised objective.
+    #[must_use]
+    pub fn cost(self, v: f64, max: f64) -> f64 {
+        let n = normalised(v, max);
+        if self.maximised() {
+            1.0 - n
+        } else {
+            n
+        }
+    }
+
+    /// Whether `a` is a better value of it than `b`.
+    #[must_use]
+    pub fn better(self, a: f64, b: f64) -> bool {
+        if self.maximised() {
+            a > b
+        } else {
+            a < b
+        }
     }
 
     /// The minimised cost's label in figures.
@@ -112,8 +139,61 @@ impl std::str::FromStr for Objective {
     }
 }
 
-/// Objective values of one grasp: `[H_TOV, H_TME, H_TEM]`.
-pub type Objectives = [f64; 3];
+/// One value per objective, indexed by [`Objective`] (NaN where a run has
+/// none, as grip without a grip model). Stored as the array
+/// `[tov, tme, tem, grip, safe_time]`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct Values([f64; Objective::ALL.len()]);
+
+impl Values {
+    /// The values `f` gives each objective.
+    #[must_use]
+    pub fn from_fn(f: impl Fn(Objective) -> f64) -> Values {
+        Values(Objective::ALL.map(f))
+    }
+
+    /// Whether objective `o` has a value.
+    #[must_use]
+    pub fn has(&self, o: Objective) -> bool {
+        !self[o].is_nan()
+    }
+}
+
+impl std::ops::Index<Objective> for Values {
+    type Output = f64;
+    fn index(&self, o: Objective) -> &f64 {
+        &self.0[o as usize]
+    }
+}
+
+/// `v / max`, 0 when `max` is not positive: the paper's normalisation by the
+/// largest value over a set of grasps.
+#[must_use]
+pub fn normalised(v: f64, max: f64) -> f64 {
+    if max > 0.0 {
+        v / max
+    } else {
+        0.0
+    }
+}
+
+/// The largest of some values, 0 when none is positive (NaN ignored): what [`normalised`] divides by.
+#[must_use]
+pub fn largest(values: impl IntoIterator<Item = f64>) -> f64 {
+    values.into_iter().fold(0.0f64, f64::max)
+}
+
+/// Every key of `values` whose value is the best of objective `o` (several on
+/// ties, in the order given; NaN takes no part).
+#[must_use]
+pub fn best<K: Copy>(o: Objective, values: impl IntoIterator<Item = (K, f64)>) -> Vec<K> {
+    let vals: Vec<(K, f64)> = values.into_iter().filter(|(_, x)| !x.is_nan()).collect();
+    let Some(top) = vals.iter().map(|&(_, x)| x).reduce(|a, b| if o.better(b, a) { b } else { a }) else {
+        return Vec::new();
+    };
+    vals.into_iter().filter(|&(_, x)| x == top).map(|(k, _)| k).collect()
+}
 
 /// Best grasps and the conflict verdict for one task.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -127,49 +207,26 @@ pub struct Selection {
     /// True when the three best grasps are not all the same grasp.
     pub conflict: bool,
     /// Per grasp (same order as the input): the values divided by their maximum over the successful grasps.
-    pub normalised: Vec<Option<Objectives>>,
+    pub normalised: Vec<Option<Values>>,
     /// The verdict in words.
     pub verdict: String,
 }
 
 /// Normalise by the maximum over successful grasps and pick the best per
-/// objective (max TOV, min TME, min TEM). `values[i]` is `None` for a grasp
-/// whose run failed; it takes no part. Ties (equal values) go to the lowest
-/// grasp number, so the choice is deterministic.
+/// objective of the paper's three (max TOV, min TME, min TEM). `values[i]` is
+/// `None` for a grasp whose run failed; it takes no part. Ties (equal values)
+/// go to the lowest grasp number, so the choice is deterministic.
 #[must_use]
-pub fn select(grasp_numbers: &[usize], values: &[Option<Objectives>]) -> Selection {
+pub fn select(grasp_numbers: &[usize], values: &[Option<Values>]) -> Selection {
     assert_eq!(grasp_numbers.len(), values.len());
-    let mut max = [0.0f64; 3];
-    for v in values.iter().flatten() {
-        for k in 0..3 {
-            max[k] = max[k].max(v[k]);
-        }
-    }
-    let normalised: Vec<Option<Objectives>> = values
-        .iter()
-        .map(|v| v.map(|v| std::array::from_fn(|k| if max[k] > 0.0 { v[k] / max[k] } else { 0.0 })))
-        .collect();
-    let best = |k: usize, larger: bool| -> Option<usize> {
-        let mut best: Option<(usize, f64)> = None;
-        for (&g, v) in grasp_numbers.iter().zip(values) {
-            let Some(v) = v else { continue };
-            let better = match best {
-                None => true,
-                Some((bg, bv)) => {
-                    if larger {
-                        v[k] > bv || (v[k] == bv && g < bg)
-                    } else {
-                        v[k] < bv || (v[k] == bv && g < bg)
-                    }
-                }
-            };
-            if better {
-                best = Some((g, v[k]));
-            }
-        }
-        best.map(|(g, _)| g)
+    let max = Values::from_fn(|o| largest(values.iter().flatten().map(|v| v[o])));
+    let normalised: Vec<Option<Values>> =
+        values.iter().map(|v| v.map(|v| Values::from_fn(|o| normalised(v[o], max[o])))).collect();
+    let best = |o: Objective| -> Option<usize> {
+        let ok = grasp_numbers.iter().zip(values).filter_map(|(&g, v)| Some((g, v.as_ref()?[o])));
+        best(o, ok).into_iter().min()
     };
-    let (best_tov, best_tme, best_tem) = (best(0, true), best(1, false), best(2, false));
+    let (best_tov, best_tme, best_tem) = (best(Objective::Tov), best(Objective::Tme), best(Objective::Tem));
     let conflict = !(best_tov == best_tme && best_tme == best_tem);
     let evaluated = values.iter().filter(|v| v.is_some()).count();
     let verdict = match (best_tov, best_tme, best_tem) {

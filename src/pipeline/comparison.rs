@@ -14,11 +14,10 @@ use serde::Serialize;
 
 use crate::error::Error;
 use crate::kinematics::ik::Integrator;
+use crate::metrics::objective::{largest, Norm, Objective, Values};
 use crate::metrics::pareto::{analyse, FrontAnalysis, Point};
-use crate::metrics::selection::Objective;
 use crate::model::quaternion_w_positive;
-use crate::pipeline::feasibility::{evaluate_candidate, CandidateOutcome, Geometry, Rejection};
-use crate::pipeline::run::RunMetrics;
+use crate::pipeline::feasibility::{evaluate_candidate, CandidateOutcome, Rejection, TableClearance};
 use crate::pipeline::setup::Setup;
 use crate::planning::{Grasp, Task};
 
@@ -113,7 +112,7 @@ pub fn evaluate_candidates(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<CandidateOutcome>, Error> {
     setup.scene.require_gripper(FILTER_NEEDS)?;
-    let geometry = Geometry::new(setup);
+    let geometry = TableClearance::new(setup);
     grasps
         .par_iter()
         .map(|g| {
@@ -124,42 +123,18 @@ pub fn evaluate_candidates(
         .collect()
 }
 
-/// A run's value of `objective`: the integral for TOV, TME and TEM, the grip
-/// load (largest needed squeeze force over the available one) for grip, the
-/// shortest duration within the permissible speed for safe_time.
-#[must_use]
-pub fn objective_value(objective: Objective, m: &RunMetrics) -> Option<f64> {
-    match objective {
-        Objective::Tov => Some(m.h_tov),
-        Objective::Tme => Some(m.h_tme),
-        Objective::Tem => Some(m.h_tem),
-        Objective::Grip => m.grip_margin.map(|g| 1.0 / g),
-        Objective::SafeTime => Some(m.safe_time),
-    }
-}
-
 /// The normalised costs of the feasible candidates that have every objective:
 /// `(indices, points)`, each point in the order of `objectives`.
 #[must_use]
 pub fn feasible_costs(outcomes: &[CandidateOutcome], objectives: &[Objective]) -> (Vec<usize>, Vec<Point>) {
-    let values = |i: usize| -> Option<Vec<f64>> {
-        let o = &outcomes[i];
-        let m = o.metrics.as_ref().filter(|_| o.rejection.is_none())?;
-        objectives.iter().map(|&k| objective_value(k, m)).collect()
+    let values = |o: &CandidateOutcome| -> Option<Values> {
+        let v = o.metrics.as_ref().filter(|_| o.rejection.is_none())?.values(Norm::Integral);
+        objectives.iter().all(|&k| v.has(k)).then_some(v)
     };
-    let ok: Vec<(usize, Vec<f64>)> = (0..outcomes.len()).filter_map(|i| Some((i, values(i)?))).collect();
-    let max: Vec<f64> =
-        (0..objectives.len()).map(|k| ok.iter().map(|(_, v)| v[k]).fold(0.0f64, f64::max).max(1e-300)).collect();
-    let points = ok
-        .iter()
-        .map(|(_, v)| {
-            objectives
-                .iter()
-                .zip(v.iter().zip(&max))
-                .map(|(o, (x, m))| if o.maximised() { 1.0 - x / m } else { x / m })
-                .collect()
-        })
-        .collect();
+    let ok: Vec<(usize, Values)> = outcomes.iter().enumerate().filter_map(|(i, o)| Some((i, values(o)?))).collect();
+    let max: Vec<f64> = objectives.iter().map(|&k| largest(ok.iter().map(|(_, v)| v[k]))).collect();
+    let points =
+        ok.iter().map(|(_, v)| objectives.iter().zip(&max).map(|(&k, &m)| k.cost(v[k], m)).collect()).collect();
     (ok.into_iter().map(|(i, _)| i).collect(), points)
 }
 
