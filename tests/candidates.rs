@@ -8,7 +8,7 @@ use common::{bin, corpus, paper_setup, repo};
 use nalgebra::{Rotation3, Translation3, Vector3};
 use postgrasp::pipeline::evaluate_run;
 use postgrasp::pipeline::feasibility::{check_grasp_geometry, evaluate_candidate, Rejection, TableClearance};
-use postgrasp::planning::candidates::load_candidate_file;
+use postgrasp::planning::load_candidate_file;
 use postgrasp::planning::{Grasp, Task};
 use postgrasp::spatial::Pose;
 

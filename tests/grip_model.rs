@@ -4,7 +4,7 @@
 //! split), the squeeze found by bisection over the friction constraints.
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
-use postgrasp::metrics::grip::{required_squeeze, required_wrench};
+use postgrasp::metrics::{required_squeeze, required_wrench};
 use postgrasp::metrics::{GripProblem, ObjectMotion, PadContact};
 use postgrasp::spatial::Pose;
 
@@ -147,7 +147,7 @@ fn the_grip_model_under_a_lateral_acceleration_equals_the_grasp_matrix_solution(
 /// (for a unit square (√2 + ln(1 + √2))/6 = 0.3826).
 #[test]
 fn torsion_radii_equal_their_closed_forms() {
-    use postgrasp::metrics::grip::{corner_radius, uniform_patch_radius};
+    use postgrasp::metrics::{corner_radius, uniform_patch_radius};
     assert!((corner_radius(3.0, 4.0) - 2.5).abs() < 1e-15);
     assert!((corner_radius(0.03, 0.04) - 0.025).abs() < 1e-15);
     let mean = |a: f64, b: f64| {

@@ -158,6 +158,74 @@ fn the_documented_layering_is_the_code_s() {
     assert_eq!(circles(&code), Vec::<Vec<String>>::new(), "modules that import each other in a circle");
 }
 
+/// The identifiers a path continues with after `prefix` (`a` in `a::x`, `a`
+/// and `b` in `{a::x, b}`), for every place `prefix` occurs in `code`.
+fn continuations(code: &str, prefix: &str) -> BTreeSet<String> {
+    let ident = |s: &str| -> String { s.chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect() };
+    let mut out = BTreeSet::new();
+    for (i, _) in code.match_indices(prefix) {
+        let rest = &code[i + prefix.len()..];
+        match rest.strip_prefix('{') {
+            Some(group) => {
+                let body = &group[..group.find('}').unwrap_or(group.len())];
+                out.extend(body.split(',').map(|p| ident(p.trim())).filter(|p| !p.is_empty()));
+            }
+            None => {
+                out.insert(ident(rest));
+            }
+        }
+    }
+    out
+}
+
+/// Files as nodes (`engine::world`), an arrow for every path that names
+/// another file of the same folder or of another (`crate::a::b::..`,
+/// `super::b::..`). Paths through a folder's `mod.rs` front name no file.
+fn file_graph() -> Graph {
+    let src = common::repo("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    let is_file = |a: &str, b: &str| src.join(a).join(format!("{b}.rs")).is_file() && b != "mod";
+    let mut g = Graph::new();
+    for f in files {
+        let rel = f.strip_prefix(&src).unwrap();
+        let parts: Vec<String> = rel.iter().map(|c| c.to_string_lossy().trim_end_matches(".rs").to_string()).collect();
+        if parts.len() != 2 || parts[1] == "mod" {
+            continue;
+        }
+        let node = format!("{}::{}", parts[0], parts[1]);
+        let text = std::fs::read_to_string(&f).unwrap();
+        let code: String = text.lines().map(|l| l.split("//").next().unwrap_or("")).collect::<Vec<_>>().join("\n");
+        let mut to = BTreeSet::new();
+        for a in continuations(&code, "crate::") {
+            for b in continuations(&code, &format!("crate::{a}::")) {
+                if is_file(&a, &b) {
+                    to.insert(format!("{a}::{b}"));
+                }
+            }
+        }
+        for b in continuations(&code, "super::") {
+            if is_file(&parts[0], &b) {
+                to.insert(format!("{}::{b}", parts[0]));
+            }
+        }
+        to.remove(&node);
+        g.insert(node, to);
+    }
+    g
+}
+
+/// No two files import each other, directly or around a circle (within a
+/// folder, e.g. `engine/fingers.rs` and `engine/world.rs`, or across folders).
+#[test]
+fn no_files_import_each_other_in_a_circle() {
+    let g = file_graph();
+    assert!(g.len() > 60, "{} files read", g.len());
+    assert!(g["study::sweep"].contains("study::simulate"), "the reader misses `super::` paths");
+    assert!(g["study::sweep"].contains("pipeline::sweep"), "the reader misses `crate::` paths to files");
+    assert_eq!(circles(&g), Vec::<Vec<String>>::new(), "files that import each other in a circle");
+}
+
 /// The circle finder and the `use` reader on cases with known answers.
 #[test]
 fn the_checks_themselves_work() {

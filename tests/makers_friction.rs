@@ -10,7 +10,7 @@ mod common;
 use common::{paper_tasks, repo, rewritten_scene};
 use postgrasp::pipeline::{evaluate_run, Setup};
 use postgrasp::planning::Scene;
-use postgrasp::sim::grip::GripAgreement;
+use postgrasp::sim::GripAgreement;
 use postgrasp::sim::{simulate_run, SimOptions, SimStatus};
 use rayon::prelude::*;
 

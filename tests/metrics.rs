@@ -6,7 +6,7 @@ use common::*;
 use nalgebra::{DMatrix, Matrix3, Matrix6, Matrix6xX, Translation3, Vector3, Vector6};
 use postgrasp::dynamics::op_space_inertia_inverse;
 use postgrasp::kinematics::{frame_jacobian, ReferenceFrame};
-use postgrasp::metrics::pointwise::tov_a2_svd;
+use postgrasp::metrics::tov_a2_svd;
 use postgrasp::metrics::{effective_mass, tov_a2};
 use postgrasp::model::Payload;
 use postgrasp::spatial::Pose;

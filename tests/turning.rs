@@ -348,7 +348,7 @@ fn the_direction_of_a_turn_on_a_planar_arm() {
         "spin.toml",
     )
     .unwrap();
-    let object = postgrasp::planning::scene::ObjectSpec {
+    let object = postgrasp::planning::ObjectSpec {
         size: Vector3::new(0.1, 0.2, 0.3),
         mass: 0.5,
         inertia_com: nalgebra::Matrix3::from_diagonal(&Vector3::new(0.005, 0.004, 0.003)),

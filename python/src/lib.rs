@@ -17,8 +17,8 @@ use pyo3::types::PyDict;
 use postgrasp::error::Failure;
 use postgrasp::kinematics::ik::Integrator;
 use postgrasp::metrics::objective::{Norm, Objective};
-use postgrasp::pipeline::setup::resolve_grasps;
-use postgrasp::pipeline::sweep::outcomes;
+use postgrasp::pipeline::outcomes;
+use postgrasp::pipeline::resolve_grasps;
 use postgrasp::pipeline::{evaluate_run_with, interrupt, Detail, Inputs, Setup};
 use postgrasp::planning::{defaults, GraspSelection, Limits, Scene as RScene, Task as RTask};
 use postgrasp::spatial::Pose;
@@ -287,7 +287,7 @@ fn grasps_from_array(
             return Err(InputError::new_err(format!("grasps: row {i}: {x:?} is not finite")));
         }
         // A candidate file's rule for the quaternion.
-        let q = postgrasp::planning::candidates::unit_quaternion([r[3], r[4], r[5], r[6]])
+        let q = postgrasp::planning::unit_quaternion([r[3], r[4], r[5], r[6]])
             .map_err(|e| InputError::new_err(format!("grasps: row {i}: {e}")))?;
         let pose = Pose::from_parts(Translation3::new(r[0], r[1], r[2]), q.to_rotation_matrix());
         let label = labels.as_ref().map_or_else(|| format!("g{}", i + 1), |l| l[i].clone());
@@ -395,9 +395,8 @@ impl Evaluation {
         let w = &r.waypoints;
         let n = self.joints.len();
         let d = PyDict::new(py);
-        let scalar =
-            |f: &dyn Fn(&postgrasp::pipeline::run::WaypointRecord) -> f64| w.iter().map(f).collect::<Vec<f64>>();
-        let matrix = |f: &dyn Fn(&postgrasp::pipeline::run::WaypointRecord) -> &Vec<f64>| {
+        let scalar = |f: &dyn Fn(&postgrasp::pipeline::WaypointRecord) -> f64| w.iter().map(f).collect::<Vec<f64>>();
+        let matrix = |f: &dyn Fn(&postgrasp::pipeline::WaypointRecord) -> &Vec<f64>| {
             let flat: Vec<f64> = w.iter().flat_map(|x| f(x).iter().copied()).collect();
             numpy::ndarray::Array2::from_shape_vec((w.len(), n), flat).expect("waypoints x joints")
         };

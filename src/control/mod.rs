@@ -1,5 +1,5 @@
 //! Controllers, pure functions of the model and the state (no simulator types).
 
-pub mod computed_torque;
+pub(crate) mod computed_torque;
 
 pub use computed_torque::{ComputedTorque, TorqueCommand};

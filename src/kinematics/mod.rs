@@ -1,8 +1,8 @@
 //! Forward kinematics and Jacobians.
 
-pub mod fk;
+pub(crate) mod fk;
 pub mod ik;
-pub mod jacobian;
+pub(crate) mod jacobian;
 
 pub use fk::{forward_kinematics, frame_placement};
 pub use jacobian::{frame_jacobian, frame_jacobian_time_variation, ReferenceFrame};

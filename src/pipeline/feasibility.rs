@@ -3,7 +3,7 @@
 //! grasp, IK along the whole path (pre-grasp, descent, task) and joint position
 //! limits (from the pipeline), joint velocity and torque limits from the URDF
 //! along the time-parametrised descent and task, and the gripper penetrating
-//! the table (box contact queries, [`crate::engine::contact`]) at the grasp, along
+//! the table (box contact queries, `crate::engine::contact`) at the grasp, along
 //! the descent (fingers open) and along the task (closed on the object).
 
 use serde::Serialize;

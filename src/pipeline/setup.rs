@@ -30,7 +30,7 @@ pub struct Setup {
     pub chain: Chain,
     /// Index of the tool (grasp) frame in `chain`.
     pub frame: usize,
-    /// Its name: the scene's `tool_frame`, or [`TOOL_OFFSET_FRAME`] with a `tool_offset`.
+    /// Its name: the scene's `tool_frame`, or `TOOL_OFFSET_FRAME` with a `tool_offset`.
     pub tool_name: String,
     /// The moving body that carries the tool frame (the tool frame is never fixed to the base).
     pub tool_body: usize,
@@ -228,7 +228,7 @@ impl Inputs {
     pub fn check_simulation(&self, dt: f64) -> Result<(), BadInput> {
         let t = &self.setup.scene.timing;
         for task in &self.tasks {
-            let total = t.approach + t.descend + 2.0 * t.hold + task.duration() + t.retreat;
+            let total = t.total(task.duration());
             self.limits.check_input(
                 &format!("{} with the timing of {}", task.source, self.setup.scene.source),
                 &format!("control steps ({total} s of simulated time at dt = {dt} s)"),

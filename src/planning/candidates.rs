@@ -375,7 +375,7 @@ pub const CANDIDATE_BYTES_PER_ROW: u64 = 1024;
 
 /// Load a candidate file (`.csv` or `.json`, see the module docs), with at most
 /// `limits.candidates` rows; a file over `limits.candidates` x
-/// [`CANDIDATE_BYTES_PER_ROW`] bytes is refused before it is read.
+/// `CANDIDATE_BYTES_PER_ROW` bytes is refused before it is read.
 pub fn load_candidate_file(path: &Path, pregrasp_distance: f64, limits: &Limits) -> Result<Vec<Grasp>, Error> {
     let text = read_candidate_text(path, limits)?;
     let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));

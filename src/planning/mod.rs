@@ -1,26 +1,26 @@
 //! What the robot must do: the scene (robot, table, object, grasps), tasks (the
 //! object's path), time laws, and the sampled grasp-frame trajectory.
 
-pub mod candidates;
+pub(crate) mod candidates;
 pub mod checks;
 pub mod defaults;
-pub mod grasp;
-pub mod gripper;
-pub mod limits;
+pub(crate) mod grasp;
+pub(crate) mod gripper;
+pub(crate) mod limits;
 pub mod path_file;
-pub mod scene;
+pub(crate) mod scene;
 pub mod spline;
-pub mod task;
-pub mod time_law;
-pub mod trajectory;
+pub(crate) mod task;
+pub(crate) mod time_law;
+pub(crate) mod trajectory;
 pub mod variation;
 
-pub use candidates::{file_safe, GraspSelection, GraspSource, GraspSpace};
+pub use candidates::{file_safe, load_candidate_file, unit_quaternion, GraspSelection, GraspSource, GraspSpace};
 pub use grasp::Grasp;
-pub use gripper::{GraspModel, Gripper};
+pub use gripper::{GraspModel, Gripper, GripperPart, PadPatch};
 pub use limits::Limits;
-pub use scene::Scene;
-pub use task::Task;
+pub use scene::{ControllerSettings, ObjectSpec, Safety, Scene, Table, Timing};
+pub use task::{ObjectState, Phase, Segment, Task, Turn};
 pub use time_law::TimeLaw;
 pub use trajectory::{sample_times, GraspPath, LinePath, Waypoint};
 

@@ -95,6 +95,22 @@ impl Default for Timing {
     }
 }
 
+impl Timing {
+    /// When the task's motion starts in a simulated run: after the approach,
+    /// the descent and the hold with the gripper closed (s).
+    #[must_use]
+    pub fn task_start(&self) -> f64 {
+        self.approach + self.descend + self.hold
+    }
+
+    /// A simulated run's length with a task of `duration` s: to the task's
+    /// start, the task, the hold after release and the retreat (s).
+    #[must_use]
+    pub fn total(&self, duration: f64) -> f64 {
+        self.task_start() + duration + self.hold + self.retreat
+    }
+}
+
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RobotFile {

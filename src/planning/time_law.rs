@@ -33,7 +33,7 @@ impl TimeLaw {
     }
 
     /// `(s, ds/dt, d²s/dt²)` at time `t` of a segment of duration `duration` (t
-    /// clamped to it), the trapezoidal law with [`DEFAULT_ACCEL_FRACTION`].
+    /// clamped to it), the trapezoidal law with `DEFAULT_ACCEL_FRACTION`.
     #[must_use]
     pub fn eval(self, t: f64, duration: f64) -> (f64, f64, f64) {
         self.eval_shaped(DEFAULT_ACCEL_FRACTION, t, duration)

@@ -149,7 +149,7 @@ impl<'a> GraspPath<'a> {
     /// `√(|v|² + L²|ω|²)` over its phase's peak (which equals `ṡ/ṡ_max` on a
     /// straight segment). Phases that meet in motion (speed at their boundary at
     /// least [`REST_FRACTION`] of their peaks) share the larger peak, so the
-    /// weight is continuous; a hold's peak is at least [`HOLD_FRACTION`] of the path's.
+    /// weight is continuous; a hold's peak is at least `HOLD_FRACTION` of the path's.
     #[must_use]
     pub fn speed_profile(&self, t: f64) -> (f64, f64) {
         let Some(p) = &self.task.path else {

@@ -145,7 +145,7 @@ pub struct RecordingInputs<'a> {
     /// The pads of a friction grasp (`None`: the object is fixed to the hand).
     pub pads: Option<PadGeometry>,
     /// `[robot] tool_offset`: the URDF frame the tool frame is fixed to, and
-    /// the offset (a `/tf` child named [`crate::pipeline::setup::TOOL_OFFSET_FRAME`]).
+    /// the offset (a `/tf` child named `crate::pipeline::setup::TOOL_OFFSET_FRAME`).
     pub tool_offset: Option<(&'a str, Pose)>,
 }
 
@@ -156,7 +156,6 @@ impl<'a> RecordingInputs<'a> {
     #[must_use]
     pub fn of(setup: &'a crate::pipeline::Setup, task: &'a Task, analytic: Option<&'a RunResult>) -> Self {
         let s = &setup.scene;
-        let t = &s.timing;
         RecordingInputs {
             tree: &setup.tree,
             chain: &setup.chain,
@@ -167,7 +166,7 @@ impl<'a> RecordingInputs<'a> {
             table_position: s.table.position,
             object_size: s.object.size,
             analytic,
-            task_start: t.approach + t.descend + t.hold,
+            task_start: s.timing.task_start(),
             pads: PadGeometry::of(&s.gripper),
             tool_offset: s.tool_offset.map(|o| (s.tool_frame.as_str(), o)),
         }

@@ -275,7 +275,7 @@ pub const PREDICTS_SLIP: f64 = 0.8;
 
 /// The grip margin's prediction against the friction simulation over the
 /// comparable runs: friction grasps whose margin is outside
-/// [`PREDICTS_SLIP`]..[`PREDICTS_HOLD`] and whose simulation held (`ok`,
+/// `PREDICTS_SLIP`..`PREDICTS_HOLD` and whose simulation held (`ok`,
 /// `misplaced`) or lost the object (`slipped`, `dropped`) without saturating.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct GripAgreement {

@@ -59,7 +59,7 @@ pub struct DynamicsOptions {
     pub chain: ChainSpec,
     /// Frame of the pose, Jacobian, metrics and payload (default: the tool frame).
     pub frame: Option<String>,
-    /// A tool frame ([`crate::pipeline::setup::TOOL_OFFSET_FRAME`]) fixed beyond the tip:
+    /// A tool frame (`crate::pipeline::setup::TOOL_OFFSET_FRAME`) fixed beyond the tip:
     /// x, y, z (m), roll, pitch, yaw (rad).
     pub tool_offset: Option<[f64; 6]>,
     /// Gravity on.
