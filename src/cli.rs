@@ -76,17 +76,8 @@ fn parse_selection(s: &str) -> Result<GraspSelection, String> {
 /// `postgrasp robust`.
 #[derive(Args, Debug)]
 pub struct RobustArgs {
-    /// Scene file (default: the embedded scenes/paper.toml).
-    #[arg(long)]
-    scene: Option<PathBuf>,
-    /// Task file; repeat for several (default: the embedded paper tasks 1-3).
-    #[arg(long = "task")]
-    tasks: Vec<PathBuf>,
-    /// Grasps: SOURCE[:IDS], SOURCE paper (the scene's [grasps]), dense (its [grasp_space]) or a
-    /// candidate file (.csv/.json), IDS labels or 1-based positions (paper:1,4  planner.csv:g7);
-    /// plain numbers like 1,6,10 mean paper:1,6,10.
-    #[arg(long, default_value = "paper", value_parser = parse_selection)]
-    grasps: GraspSelection,
+    #[command(flatten)]
+    files: RunFiles,
     /// Samples of the scrambled Sobol design (1..65536).
     #[arg(long, default_value_t = 64)]
     samples: usize,
@@ -200,9 +191,9 @@ pub struct DynamicsArgs {
     large: Large,
 }
 
-/// Which scene, tasks and grasps to run.
+/// The scene, tasks and grasps to run.
 #[derive(Args, Debug, Clone)]
-pub struct RunSelection {
+pub struct RunFiles {
     /// Scene file (default: the embedded scenes/paper.toml).
     #[arg(long)]
     scene: Option<PathBuf>,
@@ -214,6 +205,26 @@ pub struct RunSelection {
     /// plain numbers like 1,6,10 mean paper:1,6,10.
     #[arg(long, default_value = "paper", value_parser = parse_selection)]
     grasps: GraspSelection,
+}
+
+impl RunFiles {
+    fn runs(self, gravity: Option<bool>, grasp_model: Option<crate::planning::GraspModel>, large: Large) -> RunSet {
+        RunSet {
+            scene: self.scene,
+            tasks: self.tasks,
+            grasps: self.grasps.to_string(),
+            gravity,
+            grasp_model,
+            allow_large: large.allow_large,
+        }
+    }
+}
+
+/// Which scene, tasks and grasps to run, with gravity.
+#[derive(Args, Debug, Clone)]
+pub struct RunSelection {
+    #[command(flatten)]
+    files: RunFiles,
     /// Override the scene's gravity setting.
     #[arg(long, value_enum)]
     gravity: Option<OnOff>,
@@ -528,14 +539,7 @@ impl DynamicsArgs {
 
 impl RunSelection {
     fn runs(self, grasp_model: Option<crate::planning::GraspModel>) -> RunSet {
-        RunSet {
-            scene: self.scene,
-            tasks: self.tasks,
-            grasps: self.grasps.to_string(),
-            gravity: self.gravity.map(on),
-            grasp_model,
-            allow_large: self.large.allow_large,
-        }
+        self.files.runs(self.gravity.map(on), grasp_model, self.large)
     }
 }
 
@@ -596,14 +600,7 @@ fn execute(cli: Cli) -> Result<(), Failure> {
             commands::simulate(&SimulateRequest { runs, outputs }, &a.out)
         }
         Command::Robust(a) => {
-            let runs = RunSet {
-                scene: a.scene,
-                tasks: a.tasks,
-                grasps: a.grasps.to_string(),
-                gravity: None,
-                grasp_model: None,
-                allow_large: a.large.allow_large,
-            };
+            let runs = a.files.runs(None, None, a.large);
             let request = RobustRequest {
                 runs,
                 samples: a.samples,

@@ -67,6 +67,34 @@ fn e<E: std::fmt::Debug>(x: E) -> String {
     format!("{x:?}")
 }
 
+/// The label of the bar at `x` (an integer position into `labels`), empty between bars.
+fn label_at(labels: &[String], x: f64) -> String {
+    let k = x.round();
+    if (x - k).abs() < 1e-6 && k >= 0.0 {
+        labels.get(k as usize).cloned().unwrap_or_default()
+    } else {
+        String::new()
+    }
+}
+
+/// The series' legend on `chart` at `position` in a `font`-point face, then the figure presented.
+fn legend_and_present<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    root: &DrawingArea<DB, Shift>,
+    position: SeriesLabelPosition,
+    font: u32,
+) -> DrawResult {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font((FONT, font))
+        .draw()
+        .map_err(e)?;
+    root.present().map_err(e)
+}
+
 /// The paper's Fig. 4: effective mass (colour, kg) over waypoint (x) and grasp (y).
 pub fn effective_mass_heatmap(title: &str, grasps: &[usize], rows: &[Vec<f64>]) -> Result<Figure, String> {
     render(&Heatmap { title, grasps, rows, bar_label: "effective mass (kg)" })
@@ -232,16 +260,7 @@ impl Drawable for MetricsPlot<'_> {
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(3)));
             chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, colour.filled()))).map_err(e)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FONT, 15))
-            .draw()
-            .map_err(e)?;
-        root.present().map_err(e)?;
-        Ok(())
+        legend_and_present(&mut chart, &root, SeriesLabelPosition::LowerRight, 15)
     }
 }
 
@@ -647,14 +666,7 @@ impl Drawable for PBest<'_> {
             .x_desc("grasp")
             .y_desc("probability over the samples")
             .x_labels(grasps.len().min(40))
-            .x_label_formatter(&|x| {
-                let k = x.round();
-                if (x - k).abs() < 1e-6 && k >= 0.0 {
-                    labels.get(k as usize).cloned().unwrap_or_default()
-                } else {
-                    String::new()
-                }
-            })
+            .x_label_formatter(&|x| label_at(&labels, *x))
             .label_style((FONT, 14))
             .axis_desc_style((FONT, 16))
             .draw()
@@ -682,16 +694,7 @@ impl Drawable for PBest<'_> {
             .map_err(e)?
             .label("on the Pareto front")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FONT, 14))
-            .draw()
-            .map_err(e)?;
-        root.present().map_err(e)?;
-        Ok(())
+        legend_and_present(&mut chart, &root, SeriesLabelPosition::UpperRight, 14)
     }
 }
 
@@ -744,14 +747,7 @@ impl Drawable for Spread<'_> {
                 .disable_x_mesh()
                 .y_desc(format!("H_{}", name.to_uppercase()))
                 .x_labels(grasps.len().min(40))
-                .x_label_formatter(&|x| {
-                    let k = x.round();
-                    if (x - k).abs() < 1e-6 && k >= 0.0 {
-                        labels.get(k as usize).cloned().unwrap_or_default()
-                    } else {
-                        String::new()
-                    }
-                })
+                .x_label_formatter(&|x| label_at(&labels, *x))
                 .y_label_formatter(&|y| format!("{y:.3e}"))
                 .label_style((FONT, 13))
                 .axis_desc_style((FONT, 15))
@@ -839,16 +835,7 @@ impl Drawable for SafeSpeed<'_> {
                 .label("speed")
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(3)));
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FONT, 12))
-            .draw()
-            .map_err(e)?;
-        root.present().map_err(e)?;
-        Ok(())
+        legend_and_present(&mut chart, &root, SeriesLabelPosition::LowerRight, 12)
     }
 }
 
@@ -893,14 +880,7 @@ impl Drawable for SafeTime<'_> {
             .x_desc("grasp")
             .y_desc("safe_time (s)")
             .x_labels(self.grasps.len().min(40))
-            .x_label_formatter(&|x| {
-                let k = x.round();
-                if (x - k).abs() < 1e-6 && k >= 0.0 {
-                    labels.get(k as usize).cloned().unwrap_or_default()
-                } else {
-                    String::new()
-                }
-            })
+            .x_label_formatter(&|x| label_at(&labels, *x))
             .label_style((FONT, 14))
             .axis_desc_style((FONT, 16))
             .draw()
@@ -921,15 +901,6 @@ impl Drawable for SafeTime<'_> {
             .map_err(e)?
             .label(format!("task duration {:.2} s", self.duration))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FONT, 13))
-            .draw()
-            .map_err(e)?;
-        root.present().map_err(e)?;
-        Ok(())
+        legend_and_present(&mut chart, &root, SeriesLabelPosition::UpperRight, 13)
     }
 }
