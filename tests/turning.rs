@@ -349,6 +349,8 @@ fn the_direction_of_a_turn_on_a_planar_arm() {
     )
     .unwrap();
     let object = postgrasp::planning::ObjectSpec {
+        solid: postgrasp::model::Solid::Box { size: Vector3::new(0.1, 0.2, 0.3) },
+        com: Vector3::zeros(),
         size: Vector3::new(0.1, 0.2, 0.3),
         mass: 0.5,
         inertia_com: nalgebra::Matrix3::from_diagonal(&Vector3::new(0.005, 0.004, 0.003)),

@@ -9,6 +9,7 @@ pub(crate) mod actuation;
 pub(crate) mod contact;
 pub(crate) mod convert;
 pub(crate) mod fingers;
+pub mod solid;
 pub(crate) mod world;
 
 pub use fingers::{FingerSpec, PadForce};

@@ -35,15 +35,17 @@ impl Default for WorldOptions {
     }
 }
 
-/// The box the object is, and the table it stands on.
+/// The object, and the table it stands on.
 #[derive(Clone, Debug)]
 pub struct Props {
     /// Table box edge lengths (m).
     pub table_size: Vector3<f64>,
     /// Table box centre, base frame (m).
     pub table_position: Vector3<f64>,
-    /// Object box edge lengths (m).
-    pub object_size: Vector3<f64>,
+    /// The object's shape in its frame.
+    pub object_solid: crate::model::Solid,
+    /// The object's CoM in its frame (m).
+    pub object_com: Vector3<f64>,
     /// Object mass (kg).
     pub object_mass: f64,
     /// Object inertia about its CoM, object axes (kg·m²).
@@ -185,8 +187,11 @@ impl SimWorld {
                 .solver_groups(groups(TABLE))
                 .build();
             sim.world.colliders.insert(table);
-            sim.object_mprops =
-                MassProperties::with_inertia_matrix(Vector::ZERO, p.object_mass, mat_to_glam(&p.object_inertia_com));
+            sim.object_mprops = MassProperties::with_inertia_matrix(
+                vec_to_glam(&p.object_com),
+                p.object_mass,
+                mat_to_glam(&p.object_inertia_com),
+            );
             let rb = RigidBodyBuilder::dynamic()
                 .pose(pose_to_glam(&p.base_from_object))
                 .additional_mass_properties(sim.object_mprops)
@@ -196,7 +201,7 @@ impl SimWorld {
             // The pads combine by Min: raising the object's coefficient to theirs makes the
             // pad-object friction exactly the pads'.
             let friction = p.fingers.as_ref().map_or(opts.friction, |f| opts.friction.max(f.friction));
-            let c = ColliderBuilder::cuboid(p.object_size.x / 2.0, p.object_size.y / 2.0, p.object_size.z / 2.0)
+            let c = crate::engine::solid::collider(&p.object_solid)
                 .density(0.0)
                 .friction(friction)
                 .collision_groups(groups(OBJECT))

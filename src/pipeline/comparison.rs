@@ -112,6 +112,7 @@ pub fn evaluate_candidates(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<CandidateOutcome>, Error> {
     setup.scene.require_gripper(FILTER_NEEDS)?;
+    setup.scene.require_box(FILTER_NEEDS)?;
     let geometry = TableClearance::new(setup);
     grasps
         .par_iter()

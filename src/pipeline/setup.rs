@@ -95,16 +95,14 @@ impl Setup {
         self.chain.gravity != Vector3::zeros()
     }
 
-    /// The object as a payload of the tool frame, its CoM at `tool_from_object`.
+    /// The object as a payload of the tool frame, its frame at `tool_from_object`.
     #[must_use]
     pub fn payload(&self, tool_from_object: Pose) -> Payload {
         let o = &self.scene.object;
-        Payload {
-            frame: self.tool_name.clone(),
-            frame_from_com: tool_from_object,
-            mass: o.mass,
-            inertia_com: o.inertia_com,
-        }
+        // The box's, cylinder's and sphere's frame is their CoM; a mesh's need not be.
+        let frame_from_com =
+            if o.com == Vector3::zeros() { tool_from_object } else { tool_from_object * o.object_from_com() };
+        Payload { frame: self.tool_name.clone(), frame_from_com, mass: o.mass, inertia_com: o.inertia_com }
     }
 
     /// The grip objective's model of `grasp`: `None` when the scene's gripper has
@@ -115,6 +113,10 @@ impl Setup {
     pub fn grip_model(&self, grasp: &Grasp) -> Option<GripProblem> {
         let (available, friction) = self.scene.gripper.grip()?;
         let o = &self.scene.object;
+        // The two-pad model takes flat faces: a box's (curved contacts: issue 27).
+        if !o.is_box() {
+            return None;
+        }
         let patch = self.scene.gripper.patch(grasp, &o.size)?;
         Some(GripProblem {
             contact: PadContact {
@@ -213,6 +215,9 @@ impl Inputs {
             scene.gripper.validate().map_err(|(field, reason)| {
                 BadInput(format!("--grasp-model {}: {}: {field}: {reason}", m.name(), scene.source))
             })?;
+        }
+        if scene.gripper.model == GraspModel::Friction {
+            scene.require_box("the friction grasp (two flat pads on flat faces)")?;
         }
         let setup = Setup::new(scene, spec.gravity)?;
         let tasks = load_tasks(&spec.tasks)?;
@@ -321,6 +326,7 @@ pub fn resolve_grasps(
         GraspSource::Scene => (scene.grasps.as_slice().into(), "scene".into(), format!("the scene {}", scene.source)),
         GraspSource::Dense => {
             scene.require_gripper("--grasps dense (the candidates are inset by the fingers' width)")?;
+            scene.require_box("--grasps dense (the candidates lie on the box's faces)")?;
             let n = scene.grasp_space.count(&scene.object.size, scene.gripper.finger[0]);
             let field = format!("{}: grasp_space.spacing", scene.source);
             limits.check_input(&field, "dense candidates", n, limits.candidates)?;

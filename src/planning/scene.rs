@@ -8,6 +8,7 @@ use serde::Deserialize;
 
 use crate::error::Error;
 use crate::kinematics::ik::IkSettings;
+use crate::model::Solid;
 use crate::planning::grasp::Grasp;
 use crate::planning::limits::Limits;
 use crate::planning::{check_finite, field_err, parse_toml};
@@ -149,12 +150,26 @@ struct TableFile {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ObjectFile {
-    size: [f64; 3],
-    mass: f64,
+    /// `box` (default), `cylinder`, `sphere` or `mesh`.
+    #[serde(default)]
+    shape: Option<String>,
+    /// A box's edge lengths.
+    size: Option<[f64; 3]>,
+    /// A cylinder's or a sphere's radius.
+    radius: Option<f64>,
+    /// A cylinder's length along its axis (object z).
+    length: Option<f64>,
+    /// A mesh file (OBJ, STL), relative to the scene.
+    mesh: Option<PathBuf>,
+    /// The mesh's coordinates times this (default 1: the file is in metres).
+    scale: Option<f64>,
+    /// Mass (kg), or `density` (kg/m³): exactly one.
+    mass: Option<f64>,
+    density: Option<f64>,
     position: [f64; 3],
     #[serde(default)]
     rpy: [f64; 3],
-    /// `[ixx, iyy, izz, ixy, ixz, iyz]` about the CoM, object axes; default: uniform box.
+    /// `[ixx, iyy, izz, ixy, ixz, iyz]` about the CoM, object axes; default: the shape's, uniform.
     inertia: Option<[f64; 6]>,
 }
 
@@ -162,9 +177,13 @@ struct ObjectFile {
 #[serde(deny_unknown_fields)]
 struct GraspsFile {
     count: usize,
-    y_first: f64,
-    y_last: f64,
-    depth: f64,
+    /// The box's shorthand: grasps along the top edge from y_first to y_last, depth below the top.
+    y_first: Option<f64>,
+    y_last: Option<f64>,
+    depth: Option<f64>,
+    /// Any shape: the first and last grasp points in the object frame.
+    first: Option<[f64; 3]>,
+    last: Option<[f64; 3]>,
     rpy: [f64; 3],
     pregrasp_height: f64,
 }
@@ -202,16 +221,22 @@ impl Table {
     }
 }
 
-/// The object: a rigid box.
+/// The object: a rigid solid of uniform density (or a given inertia).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObjectSpec {
-    /// Edge lengths, object axes (m).
+    /// Its shape in the object frame.
+    pub solid: Solid,
+    /// Edge lengths of its bounding box, object axes (m): a box's size.
     pub size: Vector3<f64>,
+    /// The centre of mass in the object frame (m): zero for a box, a
+    /// cylinder and a sphere (their frame is their centre); a mesh's own frame
+    /// need not be at its CoM.
+    pub com: Vector3<f64>,
     /// Mass (kg).
     pub mass: f64,
     /// Rotational inertia about the CoM, object axes.
     pub inertia_com: Matrix3<f64>,
-    /// Object frame (origin at the CoM) in the base frame at the start.
+    /// Object frame (the box's, cylinder's or sphere's centre, a mesh file's frame) in the base frame at the start.
     pub base_from_object: Pose,
 }
 
@@ -223,19 +248,23 @@ impl ObjectSpec {
         (self.inertia_com.trace() / (2.0 * self.mass)).sqrt()
     }
 
-    /// Height of the object's lowest corner in the base frame (m).
+    /// Height of the object's lowest point in the base frame (m).
     #[must_use]
     pub fn lowest_point(&self) -> f64 {
-        (0..8)
-            .map(|k| {
-                let c = Vector3::new(
-                    if k & 1 == 0 { -0.5 } else { 0.5 },
-                    if k & 2 == 0 { -0.5 } else { 0.5 },
-                    if k & 4 == 0 { -0.5 } else { 0.5 },
-                );
-                (self.base_from_object * nalgebra::Point3::from(c.component_mul(&self.size))).z
-            })
-            .fold(f64::INFINITY, f64::min)
+        self.solid.lowest_point(&self.base_from_object)
+    }
+
+    /// The centre of mass as a pose in the object frame (its axes the object's).
+    #[must_use]
+    pub fn object_from_com(&self) -> Pose {
+        Pose::from_parts(nalgebra::Translation3::from(self.com), nalgebra::Rotation3::identity())
+    }
+
+    /// Whether it is a box (the feasibility filter, the dense set and the grip
+    /// model take its faces as flat pads' partners).
+    #[must_use]
+    pub fn is_box(&self) -> bool {
+        matches!(self.solid, Solid::Box { .. })
     }
 }
 
@@ -271,8 +300,6 @@ pub struct Scene {
     pub object: ObjectSpec,
     /// The scene's grasps (the paper's 10).
     pub grasps: Vec<Grasp>,
-    /// Depth of the grasps below the top face (m).
-    pub grasp_depth: f64,
     /// Distance of the pre-grasp from the grasp along the approach (m).
     pub pregrasp_height: f64,
     /// `[ik]`.
@@ -319,7 +346,7 @@ impl Scene {
         let f: SceneFile = parse_toml(text, source)?;
         let robot = robot(&f.robot, source)?;
         let table = table(&f.table, source)?;
-        let object = object(&f.object, &table, source)?;
+        let object = object(&f.object, &table, source, dir.as_deref(), limits)?;
         let grasps = grasps(&f.grasps, &object, limits, source)?;
         settings(&f, limits, source)?;
         f.checks.validate(source).map_err(|e| Error::InvalidField {
@@ -342,7 +369,6 @@ impl Scene {
             table,
             object,
             grasps,
-            grasp_depth: f.grasps.depth,
             pregrasp_height: f.grasps.pregrasp_height,
             ik: f.ik,
             controller: f.controller,
@@ -367,6 +393,23 @@ impl Scene {
             format!(
                 "missing: {needed_by} needs the robot's hand (max_opening, min_opening, finger, finger_tip, palm, palm_center; \
                  docs/formats.md); no hand is assumed (Baxter's is in scenes/paper.toml)"
+            ),
+        ))
+    }
+
+    /// An error unless the object is a box, for `needed_by`, which takes its
+    /// faces as flat pads' partners (the feasibility filter, the dense set,
+    /// the friction grasp).
+    pub fn require_box(&self, needed_by: &str) -> Result<(), Error> {
+        if self.object.is_box() {
+            return Ok(());
+        }
+        Err(field_err(
+            &self.source,
+            "object.shape",
+            format!(
+                "{needed_by} takes the object as a box so far; this one is a {} (evaluate, sweep and simulate with a welded grasp take any shape)",
+                self.object.solid.kind()
             ),
         ))
     }
@@ -445,23 +488,114 @@ fn table(t: &TableFile, source: &str) -> Result<Table, Error> {
     Ok(Table { size: Vector3::from(t.size), position: Vector3::from(t.position) })
 }
 
-fn object(o: &ObjectFile, table: &Table, source: &str) -> Result<ObjectSpec, Error> {
+fn object(
+    o: &ObjectFile,
+    table: &Table,
+    source: &str,
+    dir: Option<&Path>,
+    limits: &Limits,
+) -> Result<ObjectSpec, Error> {
     let bad = |field: &str, reason: String| field_err(source, field, reason);
-    check_finite(source, "object.size", &o.size)?;
     check_finite(source, "object.position", &o.position)?;
     check_finite(source, "object.rpy", &o.rpy)?;
-    check_finite(source, "object.mass", &[o.mass])?;
     use crate::model::urdf::{MAX_LENGTH, MAX_MASS};
-    if o.size.iter().any(|&x| x <= 0.0 || x > MAX_LENGTH) {
-        return Err(bad(
-            "object.size",
-            format!("sizes must be positive (m) and at most {MAX_LENGTH:e}, got {:?}", o.size),
-        ));
+    let length = |field: &str, x: Option<f64>, shape: &str| -> Result<f64, Error> {
+        let x = x.ok_or_else(|| bad(field, format!("missing: a {shape} needs it")))?;
+        check_finite(source, field, &[x])?;
+        if x <= 0.0 || x > MAX_LENGTH {
+            return Err(bad(field, format!("must be positive (m) and at most {MAX_LENGTH:e}, got {x:?}")));
+        }
+        Ok(x)
+    };
+    let shape = o.shape.as_deref().unwrap_or("box");
+    let unused = |fields: &[(&str, bool)]| -> Result<(), Error> {
+        match fields.iter().find(|(_, given)| *given) {
+            Some((f, _)) => Err(bad(&format!("object.{f}"), format!("not a field of a {shape} object"))),
+            None => Ok(()),
+        }
+    };
+    let solid = match shape {
+        "box" => {
+            unused(&[
+                ("radius", o.radius.is_some()),
+                ("length", o.length.is_some()),
+                ("mesh", o.mesh.is_some()),
+                ("scale", o.scale.is_some()),
+            ])?;
+            let size = o.size.ok_or_else(|| bad("object.size", "missing: a box needs it".into()))?;
+            check_finite(source, "object.size", &size)?;
+            if size.iter().any(|&x| x <= 0.0 || x > MAX_LENGTH) {
+                return Err(bad(
+                    "object.size",
+                    format!("sizes must be positive (m) and at most {MAX_LENGTH:e}, got {size:?}"),
+                ));
+            }
+            Solid::Box { size: Vector3::from(size) }
+        }
+        "cylinder" => {
+            unused(&[("size", o.size.is_some()), ("mesh", o.mesh.is_some()), ("scale", o.scale.is_some())])?;
+            Solid::Cylinder {
+                radius: length("object.radius", o.radius, "cylinder")?,
+                length: length("object.length", o.length, "cylinder")?,
+            }
+        }
+        "sphere" => {
+            unused(&[
+                ("size", o.size.is_some()),
+                ("length", o.length.is_some()),
+                ("mesh", o.mesh.is_some()),
+                ("scale", o.scale.is_some()),
+            ])?;
+            Solid::Sphere { radius: length("object.radius", o.radius, "sphere")? }
+        }
+        "mesh" => {
+            unused(&[("size", o.size.is_some()), ("radius", o.radius.is_some()), ("length", o.length.is_some())])?;
+            let file =
+                o.mesh.as_ref().ok_or_else(|| bad("object.mesh", "missing: a mesh object needs its file".into()))?;
+            let path = match dir {
+                Some(d) if file.is_relative() => d.join(file),
+                _ => file.clone(),
+            };
+            let max = if limits.allow_large { usize::MAX } else { crate::model::MAX_TRIANGLES };
+            let mesh = crate::model::TriMesh::from_file(&path, o.scale.unwrap_or(1.0), max)?;
+            if mesh.extent() > MAX_LENGTH {
+                return Err(bad(
+                    "object.mesh",
+                    format!("{}: {:e} m across, more than {MAX_LENGTH:e}", path.display(), mesh.extent()),
+                ));
+            }
+            Solid::Mesh(mesh)
+        }
+        other => return Err(bad("object.shape", format!("'{other}' is not a shape: box, cylinder, sphere or mesh"))),
+    };
+    let volume = (!matches!(solid, Solid::Box { .. })).then(|| crate::engine::solid::volume_properties(&solid));
+    let mass = match (o.mass, o.density) {
+        (Some(m), None) => {
+            check_finite(source, "object.mass", &[m])?;
+            m
+        }
+        (None, Some(d)) => {
+            check_finite(source, "object.density", &[d])?;
+            if d <= 0.0 {
+                return Err(bad("object.density", format!("must be positive (kg/m³), got {d:?}")));
+            }
+            let v = volume.map_or_else(
+                || match &solid {
+                    Solid::Box { size } => size.x * size.y * size.z,
+                    _ => 0.0,
+                },
+                |v| v.volume,
+            );
+            d * v
+        }
+        (Some(_), Some(_)) => return Err(bad("object.density", "give mass or density, not both".into())),
+        (None, None) => return Err(bad("object.mass", "missing: give mass (kg) or density (kg/m³)".into())),
+    };
+    if mass <= 0.0 || mass > MAX_MASS {
+        return Err(bad("object.mass", format!("must be positive (kg) and at most {MAX_MASS:e}, got {mass:?}")));
     }
-    if o.mass <= 0.0 || o.mass > MAX_MASS {
-        return Err(bad("object.mass", format!("must be positive (kg) and at most {MAX_MASS:e}, got {:?}", o.mass)));
-    }
-    let size = Vector3::from(o.size);
+    let (size, _) = solid.bounding_box();
+    let com = volume.map_or_else(Vector3::zeros, |v| v.com);
     let inertia_com = match o.inertia {
         Some(i) => {
             check_finite(source, "object.inertia", &i)?;
@@ -469,10 +603,13 @@ fn object(o: &ObjectFile, table: &Table, source: &str) -> Result<ObjectSpec, Err
             crate::model::urdf::check_inertia(&m).map_err(|r| bad("object.inertia", r))?;
             m
         }
-        None => SpatialInertia::uniform_box(o.mass, size).inertia_com(),
+        None => match &volume {
+            Some(v) => v.inertia_com(mass),
+            None => SpatialInertia::uniform_box(mass, size).inertia_com(),
+        },
     };
     let base_from_object = pose_from_xyz_rpy(o.position, o.rpy);
-    let object = ObjectSpec { size, mass: o.mass, inertia_com, base_from_object };
+    let object = ObjectSpec { solid, size, com, mass, inertia_com, base_from_object };
     let lowest = object.lowest_point();
     if (lowest - table.top()).abs() > 1e-6 {
         return Err(bad(
@@ -483,8 +620,22 @@ fn object(o: &ObjectFile, table: &Table, source: &str) -> Result<ObjectSpec, Err
             ),
         ));
     }
+    // The CoM over the object's own support, else it would topple.
+    let com_in_base = base_from_object * nalgebra::Point3::from(object.com);
+    let outside = object.solid.com_outside_support(&base_from_object, &com_in_base, 1e-6);
+    if outside > 1e-6 {
+        return Err(bad(
+            "object.position",
+            format!(
+                "the object's centre of mass ({:.6}, {:.6}) m is {outside:.6} m beside the part of the {} that touches the table: it would topple (turn it with rpy)",
+                com_in_base.x,
+                com_in_base.y,
+                object.solid.kind()
+            ),
+        ));
+    }
     // The CoM above the table's top, else the object would fall off its edge.
-    let com = base_from_object.translation.vector;
+    let com = com_in_base.coords;
     let off = |c: f64, centre: f64, size: f64| ((c - centre).abs() - size / 2.0).max(0.0);
     let (dx, dy) = (off(com.x, table.position.x, table.size.x), off(com.y, table.position.y, table.size.y));
     if dx > 0.0 || dy > 0.0 {
@@ -509,32 +660,65 @@ fn object(o: &ObjectFile, table: &Table, source: &str) -> Result<ObjectSpec, Err
 fn grasps(g: &GraspsFile, object: &ObjectSpec, limits: &Limits, source: &str) -> Result<Vec<Grasp>, Error> {
     let bad = |field: &str, reason: String| field_err(source, field, reason);
     let size = object.size;
-    check_finite(source, "grasps", &[g.y_first, g.y_last, g.depth, g.pregrasp_height])?;
+    check_finite(source, "grasps", &[g.pregrasp_height])?;
     check_finite(source, "grasps.rpy", &g.rpy)?;
     if g.count == 0 {
         return Err(bad("grasps.count", "must be at least 1".into()));
     }
     limits.check("grasps.count", "grasps", g.count as f64, limits.candidates).map_err(|r| bad("grasps.count", r))?;
-    for (field, y) in [("grasps.y_first", g.y_first), ("grasps.y_last", g.y_last)] {
-        if y.abs() > size.y / 2.0 {
-            return Err(bad(field, format!("grasp at y = {y} m is outside the object (|y| <= {} m)", size.y / 2.0)));
+    let (first, last) = match (g.y_first, g.y_last, g.depth, g.first, g.last) {
+        (Some(y_first), Some(y_last), Some(depth), None, None) => {
+            check_finite(source, "grasps", &[y_first, y_last, depth])?;
+            if !object.is_box() {
+                return Err(bad(
+                    "grasps.y_first",
+                    format!("y_first, y_last and depth are a box's top edge; this object is a {}: give first and last (points in the object frame)", object.solid.kind()),
+                ));
+            }
+            for (field, y) in [("grasps.y_first", y_first), ("grasps.y_last", y_last)] {
+                if y.abs() > size.y / 2.0 {
+                    return Err(bad(field, format!("grasp at y = {y} m is outside the object (|y| <= {} m)", size.y / 2.0)));
+                }
+            }
+            if !(0.0..=size.z).contains(&depth) {
+                return Err(bad("grasps.depth", format!("{depth} m is outside the object's height 0..{} m", size.z)));
+            }
+            ([0.0, y_first, size.z / 2.0 - depth], [0.0, y_last, size.z / 2.0 - depth])
         }
-    }
-    if !(0.0..=size.z).contains(&g.depth) {
-        return Err(bad("grasps.depth", format!("{} m is outside the object's height 0..{} m", g.depth, size.z)));
-    }
+        (None, None, None, Some(first), Some(last)) => {
+            let (extent, centre) = object.solid.bounding_box();
+            for (field, p) in [("grasps.first", first), ("grasps.last", last)] {
+                check_finite(source, field, &p)?;
+                let off = Vector3::from(p) - centre;
+                if (0..3).any(|k| off[k].abs() > extent[k] / 2.0 + 1e-9) {
+                    return Err(bad(
+                        field,
+                        format!("{p:?} m is outside the object's bounding box (centre {:?} m, extent {:?} m)", centre.as_slice(), extent.as_slice()),
+                    ));
+                }
+            }
+            (first, last)
+        }
+        _ => {
+            return Err(bad(
+                "grasps",
+                "give the grasp line either as y_first, y_last and depth (a box's top edge) or as first and last (points in the object frame)".into(),
+            ))
+        }
+    };
     if g.pregrasp_height <= 0.0 {
         return Err(bad("grasps.pregrasp_height", format!("must be positive (m), got {:?}", g.pregrasp_height)));
     }
     Ok((0..g.count)
         .map(|k| {
-            let y = if g.count == 1 {
-                g.y_first
-            } else {
-                g.y_first + (g.y_last - g.y_first) * k as f64 / (g.count - 1) as f64
-            };
-            let object_from_grasp =
-                Translation3::new(0.0, y, size.z / 2.0 - g.depth) * pose_from_xyz_rpy([0.0; 3], g.rpy);
+            let p: [f64; 3] = std::array::from_fn(|i| {
+                if g.count == 1 {
+                    first[i]
+                } else {
+                    first[i] + (last[i] - first[i]) * k as f64 / (g.count - 1) as f64
+                }
+            });
+            let object_from_grasp = Translation3::new(p[0], p[1], p[2]) * pose_from_xyz_rpy([0.0; 3], g.rpy);
             Grasp::new(k + 1, format!("paper {}", k + 1), object_from_grasp, g.pregrasp_height)
         })
         .collect())

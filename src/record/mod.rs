@@ -42,7 +42,7 @@ use std::path::Path;
 use foxglove::messages::{
     ArrowPrimitive, Color, CubePrimitive, CylinderPrimitive, FrameTransform, FrameTransforms, JointState, JointStates,
     LinePrimitive, Log, Point3, Pose as FgPose, Quaternion, SceneEntity, SceneUpdate, SpherePrimitive, Timestamp,
-    Vector3 as FgVector3,
+    TriangleListPrimitive, Vector3 as FgVector3,
 };
 use foxglove::{Context, McapWriteOptions, PartialMetadata, Schema};
 
@@ -136,8 +136,8 @@ pub struct RecordingInputs<'a> {
     pub table_size: nalgebra::Vector3<f64>,
     /// Table box centre in the base frame (m).
     pub table_position: nalgebra::Vector3<f64>,
-    /// Object box edge lengths (m).
-    pub object_size: nalgebra::Vector3<f64>,
+    /// The object's shape in its frame.
+    pub object_solid: &'a crate::model::Solid,
     /// The analytic run of the same task and grasp (for `/metrics` and the planned path).
     pub analytic: Option<&'a RunResult>,
     /// Simulation time at which the task starts (s).
@@ -164,7 +164,7 @@ impl<'a> RecordingInputs<'a> {
             scene_source: &s.source,
             table_size: s.table.size,
             table_position: s.table.position,
-            object_size: s.object.size,
+            object_solid: &s.object.solid,
             analytic,
             task_start: s.timing.task_start(),
             pads: PadGeometry::of(&s.gripper),
@@ -243,28 +243,49 @@ fn robot_geometry(tree: &RobotTree, t: f64) -> Vec<SceneEntity> {
             };
             for v in &l.visuals {
                 let [r, g, b, a] = v.rgba.unwrap_or(grey);
-                let color = Some(Color { r, g, b, a });
-                let pose = Some(fg_pose(&v.origin));
-                match &v.geometry {
-                    Geometry::Box { size } => e.cubes.push(CubePrimitive { pose, size: Some(fg_vec(size)), color }),
-                    Geometry::Cylinder { radius, length } => e.cylinders.push(CylinderPrimitive {
-                        pose,
-                        size: Some(fg_vec(&nalgebra::Vector3::new(2.0 * radius, 2.0 * radius, *length))),
-                        bottom_scale: 1.0,
-                        top_scale: 1.0,
-                        color,
-                    }),
-                    Geometry::Sphere { radius } => e.spheres.push(SpherePrimitive {
-                        pose,
-                        size: Some(fg_vec(&nalgebra::Vector3::repeat(2.0 * radius))),
-                        color,
-                    }),
-                    Geometry::Mesh { .. } => {}
-                }
+                let solid = match &v.geometry {
+                    Geometry::Box { size } => crate::model::Solid::Box { size: *size },
+                    Geometry::Cylinder { radius, length } => {
+                        crate::model::Solid::Cylinder { radius: *radius, length: *length }
+                    }
+                    Geometry::Sphere { radius } => crate::model::Solid::Sphere { radius: *radius },
+                    Geometry::Mesh { .. } => continue,
+                };
+                add_solid(&mut e, &solid, &v.origin, Color { r, g, b, a });
             }
             e
         })
         .collect()
+}
+
+/// `solid` drawn in `entity` at `pose` in its frame: a cube, a cylinder along
+/// z, a sphere, or the mesh as a triangle list (indexed, so each vertex is written once).
+fn add_solid(entity: &mut SceneEntity, solid: &crate::model::Solid, pose: &Pose, colour: Color) {
+    use crate::model::Solid;
+    let pose = Some(fg_pose(pose));
+    let color = Some(colour);
+    match solid {
+        Solid::Box { size } => entity.cubes.push(CubePrimitive { pose, size: Some(fg_vec(size)), color }),
+        Solid::Cylinder { radius, length } => entity.cylinders.push(CylinderPrimitive {
+            pose,
+            size: Some(fg_vec(&nalgebra::Vector3::new(2.0 * radius, 2.0 * radius, *length))),
+            bottom_scale: 1.0,
+            top_scale: 1.0,
+            color,
+        }),
+        Solid::Sphere { radius } => entity.spheres.push(SpherePrimitive {
+            pose,
+            size: Some(fg_vec(&nalgebra::Vector3::repeat(2.0 * radius))),
+            color,
+        }),
+        Solid::Mesh(mesh) => entity.triangles.push(TriangleListPrimitive {
+            pose,
+            points: mesh.vertices.iter().map(|v| Point3 { x: v.x, y: v.y, z: v.z }).collect(),
+            color,
+            colors: Vec::new(),
+            indices: mesh.triangles.iter().flatten().copied().collect(),
+        }),
+    }
 }
 
 fn cube(size: &nalgebra::Vector3<f64>, colour: Color) -> CubePrimitive {
@@ -699,7 +720,7 @@ fn log_scene(
     let mut table = entity("table", "table");
     table.cubes.push(cube(&inputs.table_size, Color { r: 0.55, g: 0.4, b: 0.25, a: 1.0 }));
     let mut object = entity("object", "object");
-    object.cubes.push(cube(&inputs.object_size, Color { r: 0.2, g: 0.4, b: 0.9, a: 0.9 }));
+    add_solid(&mut object, inputs.object_solid, &Pose::identity(), Color { r: 0.2, g: 0.4, b: 0.9, a: 0.9 });
     let mut paths = entity("paths", "world");
     paths.lines.push(line(planned, Color { r: 0.1, g: 0.8, b: 0.1, a: 1.0 }));
     paths.lines.push(line(actual, Color { r: 0.9, g: 0.2, b: 0.2, a: 1.0 }));

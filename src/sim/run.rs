@@ -315,7 +315,8 @@ pub fn scene_props(setup: &Setup, fingers: Option<FingerSpec>) -> Props {
     Props {
         table_size: setup.scene.table.size,
         table_position: setup.scene.table.position,
-        object_size: o.size,
+        object_solid: o.solid.clone(),
+        object_com: o.com,
         object_mass: o.mass,
         object_inertia_com: o.inertia_com,
         base_from_object: o.base_from_object,

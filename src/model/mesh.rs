@@ -1,0 +1,202 @@
+//! Triangle meshes from OBJ (tobj) and STL (stl_io) files, and the check that
+//! one bounds a solid: finite vertices, no degenerate triangle, every edge
+//! shared by exactly two triangles that run it in opposite directions (closed
+//! and consistently oriented), and a positive enclosed volume (normals out).
+//!
+//! Vertices with exactly the same coordinates are merged (an STL file is a
+//! triangle soup; an OBJ file may repeat positions), so that edges can be
+//! matched. Coordinates are in the file's own frame, multiplied by `scale`.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use nalgebra::{Point3, Vector3};
+
+use crate::error::Error;
+
+/// The largest mesh read without `--allow-large`, in triangles.
+pub const MAX_TRIANGLES: usize = 200_000;
+
+/// A closed triangle mesh (vertices in metres, triangles counter-clockwise seen from outside).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TriMesh {
+    /// The vertices, each once.
+    pub vertices: Vec<Point3<f64>>,
+    /// Vertex indices of each triangle.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+fn bad(path: &Path, reason: String) -> Error {
+    Error::InvalidField { path: path.display().to_string(), field: "mesh".into(), reason }
+}
+
+impl TriMesh {
+    /// Read `path` (`.obj` or `.stl`), its coordinates times `scale`, and
+    /// check that it bounds a solid. `max_triangles` bounds its size.
+    pub fn from_file(path: &Path, scale: f64, max_triangles: usize) -> Result<TriMesh, Error> {
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        let bytes = std::fs::read(path).map_err(|error| Error::Io { path: path.to_path_buf(), error })?;
+        let (positions, triangles): (Vec<[f64; 3]>, Vec<[usize; 3]>) = match ext.as_deref() {
+            Some("obj") => {
+                let opts = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
+                let (models, _) = tobj::load_obj_buf(&mut std::io::Cursor::new(&bytes), &opts, |_| {
+                    Err(tobj::LoadError::OpenFileFailed)
+                })
+                .map_err(|e| bad(path, format!("not a readable OBJ file: {e}")))?;
+                let mut positions = Vec::new();
+                let mut triangles = Vec::new();
+                for m in &models {
+                    let base = positions.len();
+                    positions.extend(m.mesh.positions.chunks_exact(3).map(|p| [p[0], p[1], p[2]]));
+                    triangles.extend(
+                        m.mesh
+                            .indices
+                            .chunks_exact(3)
+                            .map(|t| [base + t[0] as usize, base + t[1] as usize, base + t[2] as usize]),
+                    );
+                }
+                (positions, triangles)
+            }
+            Some("stl") => {
+                let mesh = stl_io::read_stl(&mut std::io::Cursor::new(&bytes))
+                    .map_err(|e| bad(path, format!("not a readable STL file: {e}")))?;
+                let positions = mesh.vertices.iter().map(|v| v.0.map(f64::from)).collect();
+                (positions, mesh.faces.iter().map(|f| f.vertices).collect())
+            }
+            _ => return Err(bad(path, "a mesh file is .obj or .stl".into())),
+        };
+        if triangles.len() > max_triangles {
+            return Err(bad(
+                path,
+                format!("{} triangles, more than {max_triangles} (--allow-large lifts the bound)", triangles.len()),
+            ));
+        }
+        if !(scale.is_finite() && scale > 0.0) {
+            return Err(Error::InvalidField {
+                path: path.display().to_string(),
+                field: "scale".into(),
+                reason: format!("must be a positive number, got {scale:?}"),
+            });
+        }
+        TriMesh::from_parts(path, &positions, &triangles, scale)
+    }
+
+    /// A mesh from positions and triangles (indices into them), checked as
+    /// [`TriMesh::from_file`] does; `path` names it in errors.
+    pub fn from_parts(
+        path: &Path,
+        positions: &[[f64; 3]],
+        triangles: &[[usize; 3]],
+        scale: f64,
+    ) -> Result<TriMesh, Error> {
+        if triangles.is_empty() {
+            return Err(bad(path, "no triangles".into()));
+        }
+        if let Some((i, p)) = positions.iter().enumerate().find(|(_, p)| p.iter().any(|x| !x.is_finite())) {
+            return Err(bad(path, format!("vertex {} is not finite: {p:?}", i + 1)));
+        }
+        // Merge equal positions (bit for bit after scaling).
+        let mut index: HashMap<[u64; 3], u32> = HashMap::new();
+        let mut vertices: Vec<Point3<f64>> = Vec::new();
+        let mut map = vec![0u32; positions.len()];
+        for (i, p) in positions.iter().enumerate() {
+            let q = p.map(|x| x * scale + 0.0);
+            let key = q.map(f64::to_bits);
+            map[i] = *index.entry(key).or_insert_with(|| {
+                vertices.push(Point3::from(q));
+                (vertices.len() - 1) as u32
+            });
+        }
+        let mut tris = Vec::with_capacity(triangles.len());
+        for (k, t) in triangles.iter().enumerate() {
+            if let Some(&i) = t.iter().find(|&&i| i >= positions.len()) {
+                return Err(bad(path, format!("triangle {} names vertex {}, of {}", k + 1, i + 1, positions.len())));
+            }
+            let t = t.map(|i| map[i]);
+            let [a, b, c] = t.map(|i| vertices[i as usize]);
+            let area2 = (b - a).cross(&(c - a)).norm();
+            let longest = [(b - a).norm(), (c - b).norm(), (a - c).norm()].into_iter().fold(0.0, f64::max);
+            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || area2 <= 1e-12 * longest * longest {
+                return Err(bad(path, format!("triangle {} is degenerate (its corners {a}, {b}, {c})", k + 1)));
+            }
+            tris.push(t);
+        }
+        let mesh = TriMesh { vertices, triangles: tris };
+        mesh.check_closed(path)?;
+        let v = mesh.volume();
+        let extent = mesh.extent();
+        if v <= 1e-9 * extent * extent * extent {
+            return Err(bad(
+                path,
+                if v < 0.0 {
+                    format!("its triangles face inward (the enclosed volume is {v:e} m³): reverse their order")
+                } else {
+                    format!("it encloses no volume ({v:e} m³)")
+                },
+            ));
+        }
+        Ok(mesh)
+    }
+
+    /// Every edge shared by exactly two triangles that run it in opposite
+    /// directions; else an error naming an edge and what is wrong with it.
+    fn check_closed(&self, path: &Path) -> Result<(), Error> {
+        // Directed edge -> how many triangles run it that way.
+        let mut directed: HashMap<(u32, u32), u32> = HashMap::with_capacity(3 * self.triangles.len());
+        for t in &self.triangles {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                *directed.entry((a, b)).or_insert(0) += 1;
+            }
+        }
+        let edge = |a: u32, b: u32| format!("{} -> {}", self.vertices[a as usize], self.vertices[b as usize]);
+        let mut edges: Vec<(&(u32, u32), &u32)> = directed.iter().collect();
+        edges.sort_unstable();
+        for (&(a, b), &n) in edges {
+            let back = directed.get(&(b, a)).copied().unwrap_or(0);
+            if n > 1 {
+                return Err(bad(
+                    path,
+                    format!("the edge {} is run the same way by {n} triangles: inconsistent orientation or a non-manifold edge", edge(a, b)),
+                ));
+            }
+            if back == 0 {
+                return Err(bad(
+                    path,
+                    format!("the edge {} belongs to one triangle only: the mesh has a hole there", edge(a, b)),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The enclosed volume (m³; negative when the triangles face inward), by the divergence theorem.
+    #[must_use]
+    pub fn volume(&self) -> f64 {
+        self.triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| self.vertices[i as usize].coords);
+                a.dot(&b.cross(&c)) / 6.0
+            })
+            .sum()
+    }
+
+    /// The largest extent of its bounding box (m).
+    #[must_use]
+    pub fn extent(&self) -> f64 {
+        let (lo, hi) = self.bounds();
+        (hi - lo).max()
+    }
+
+    /// The corners of its axis-aligned bounding box.
+    #[must_use]
+    pub fn bounds(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let mut lo = Vector3::repeat(f64::INFINITY);
+        let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+        for v in &self.vertices {
+            lo = lo.inf(&v.coords);
+            hi = hi.sup(&v.coords);
+        }
+        (lo, hi)
+    }
+}

@@ -1,0 +1,329 @@
+//! Objects of other shapes than a box (issue 27): mass properties against
+//! closed forms (not against parry3d's own method), the mesh checks, a box
+//! given as a mesh against the box, and a cylinder standing, evaluated and
+//! simulated.
+
+mod common;
+
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Matrix3, Rotation3, Vector3};
+use postgrasp::engine::solid::volume_properties;
+use postgrasp::model::{Solid, TriMesh};
+use postgrasp::pipeline::{evaluate_run, Setup};
+use postgrasp::planning::Scene;
+
+fn rel(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
+    (a - b).norm() / b.norm()
+}
+
+/// A cylinder's and a sphere's volume and inertia equal their closed forms.
+#[test]
+fn cylinder_and_sphere_mass_properties_are_their_closed_forms() {
+    let (r, l) = (0.033, 0.121);
+    let v = volume_properties(&Solid::Cylinder { radius: r, length: l });
+    let m = 0.37;
+    let i = v.inertia_com(m);
+    assert!((v.volume - PI * r * r * l).abs() <= 1e-12 * v.volume);
+    let across = m * (3.0 * r * r + l * l) / 12.0;
+    let axial = m * r * r / 2.0;
+    assert!(rel(&i, &Matrix3::from_diagonal(&Vector3::new(across, across, axial))) < 1e-12, "{i}");
+    assert_eq!(v.com, Vector3::zeros());
+    let v = volume_properties(&Solid::Sphere { radius: r });
+    let i = v.inertia_com(m);
+    assert!((v.volume - 4.0 / 3.0 * PI * r.powi(3)).abs() <= 1e-12 * v.volume);
+    assert!(rel(&i, &Matrix3::from_diagonal_element(0.4 * m * r * r)) < 1e-12, "{i}");
+}
+
+/// A closed prism over a regular `n`-gon of circumradius `radius`, `height`
+/// along z, centred; outward triangles.
+fn prism(n: usize, radius: f64, height: f64) -> (Vec<[f64; 3]>, Vec<[usize; 3]>) {
+    let mut p = Vec::new();
+    for z in [-height / 2.0, height / 2.0] {
+        for k in 0..n {
+            let a = 2.0 * PI * k as f64 / n as f64;
+            p.push([radius * a.cos(), radius * a.sin(), z]);
+        }
+    }
+    p.push([0.0, 0.0, -height / 2.0]);
+    p.push([0.0, 0.0, height / 2.0]);
+    let (bottom, top) = (2 * n, 2 * n + 1);
+    let mut t = Vec::new();
+    for k in 0..n {
+        let j = (k + 1) % n;
+        t.push([bottom, j, k]);
+        t.push([top, n + k, n + j]);
+        t.push([k, j, n + j]);
+        t.push([k, n + j, n + k]);
+    }
+    (p, t)
+}
+
+/// A box of `size` as its 12 triangles, outward.
+fn box_mesh(size: [f64; 3]) -> (Vec<[f64; 3]>, Vec<[usize; 3]>) {
+    let h = size.map(|s| s / 2.0);
+    let p: Vec<[f64; 3]> = (0..8)
+        .map(|k| {
+            [
+                if k & 1 == 0 { -h[0] } else { h[0] },
+                if k & 2 == 0 { -h[1] } else { h[1] },
+                if k & 4 == 0 { -h[2] } else { h[2] },
+            ]
+        })
+        .collect();
+    let quads = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+    let t = quads.iter().flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]]).collect();
+    (p, t)
+}
+
+fn write_obj(path: &Path, p: &[[f64; 3]], t: &[[usize; 3]]) {
+    let mut s = String::from("# written by tests/shapes.rs\n");
+    for v in p {
+        s.push_str(&format!("v {:?} {:?} {:?}\n", v[0], v[1], v[2]));
+    }
+    for f in t {
+        s.push_str(&format!("f {} {} {}\n", f[0] + 1, f[1] + 1, f[2] + 1));
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+fn mesh(p: &[[f64; 3]], t: &[[usize; 3]]) -> TriMesh {
+    TriMesh::from_parts(Path::new("test.obj"), p, t, 1.0).unwrap()
+}
+
+/// A mesh's volume, centre and inertia equal the closed forms of the solids
+/// it represents exactly: a box, a hexagonal and a 7-sided prism, and an
+/// offset, rotated copy (centre moved, inertia turned).
+#[test]
+fn mesh_mass_properties_are_the_closed_forms_of_the_solids_they_are() {
+    let m = 1.3;
+    let (a, b, c) = (0.15, 0.5, 0.2);
+    let (p, t) = box_mesh([a, b, c]);
+    let v = volume_properties(&Solid::Mesh(mesh(&p, &t)));
+    assert!((v.volume - a * b * c).abs() < 1e-9 * a * b * c);
+    assert!(v.com.norm() < 1e-12);
+    let closed = Matrix3::from_diagonal(&Vector3::new(b * b + c * c, a * a + c * c, a * a + b * b)) * (m / 12.0);
+    assert!(rel(&v.inertia_com(m), &closed) < 1e-9, "{}", v.inertia_com(m));
+    for n in [6, 7] {
+        let (r, h) = (0.04, 0.11);
+        let (p, t) = prism(n, r, h);
+        let v = volume_properties(&Solid::Mesh(mesh(&p, &t)));
+        let volume = n as f64 / 2.0 * r * r * (2.0 * PI / n as f64).sin() * h;
+        assert!((v.volume - volume).abs() < 1e-9 * volume, "n = {n}: {} vs {volume}", v.volume);
+        let polar = m * r * r * (1.0 + 2.0 * (PI / n as f64).cos().powi(2)) / 6.0;
+        let closed = Matrix3::from_diagonal(&Vector3::new(
+            polar / 2.0 + m * h * h / 12.0,
+            polar / 2.0 + m * h * h / 12.0,
+            polar,
+        ));
+        assert!(rel(&v.inertia_com(m), &closed) < 1e-9, "n = {n}: {} vs {closed}", v.inertia_com(m));
+        // The same prism turned and moved.
+        let rot = Rotation3::from_euler_angles(0.3, -0.7, 1.1);
+        let shift = Vector3::new(0.2, -0.05, 0.31);
+        let moved: Vec<[f64; 3]> = p.iter().map(|q| (rot * Vector3::from(*q) + shift).into()).collect();
+        let w = volume_properties(&Solid::Mesh(mesh(&moved, &t)));
+        assert!((w.volume - volume).abs() < 1e-9 * volume);
+        assert!((w.com - shift).norm() < 1e-9 * shift.norm(), "{}", w.com);
+        let turned = rot.matrix() * closed * rot.matrix().transpose();
+        assert!(rel(&w.inertia_com(m), &turned) < 1e-9, "{} vs {turned}", w.inertia_com(m));
+    }
+}
+
+/// Every fault of a mesh is named, with the file and, for a bad edge, where it is.
+#[test]
+fn a_mesh_that_bounds_no_solid_is_refused_with_its_fault() {
+    let (p, t) = box_mesh([0.1, 0.2, 0.3]);
+    let err = |p: &[[f64; 3]], t: &[[usize; 3]]| {
+        TriMesh::from_parts(Path::new("cup.obj"), p, t, 1.0).expect_err("refused").to_string()
+    };
+    let e = err(&p, &t[1..]);
+    assert!(e.contains("cup.obj") && e.contains("hole") && e.contains("edge"), "{e}");
+    let mut flipped = t.clone();
+    flipped[3] = [t[3][0], t[3][2], t[3][1]];
+    let e = err(&p, &flipped);
+    assert!(e.contains("same way"), "{e}");
+    let inward: Vec<[usize; 3]> = t.iter().map(|f| [f[0], f[2], f[1]]).collect();
+    let e = err(&p, &inward);
+    assert!(e.contains("face inward"), "{e}");
+    let mut degenerate = t.clone();
+    degenerate[0] = [0, 0, 1];
+    assert!(err(&p, &degenerate).contains("degenerate"));
+    let mut nan = p.clone();
+    nan[2][1] = f64::NAN;
+    let e = err(&nan, &t);
+    assert!(e.contains("vertex 3") && e.contains("not finite"), "{e}");
+    // Two triangles back to back: closed, but no volume.
+    let e = err(&p[..3], &[[0, 1, 2], [0, 2, 1]]);
+    assert!(e.contains("no volume"), "{e}");
+    assert!(err(&p, &[]).contains("no triangles"));
+    // The size bound.
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("big.obj");
+    write_obj(&f, &p, &t);
+    let e = TriMesh::from_file(&f, 1.0, 11).err().unwrap().to_string();
+    assert!(e.contains("12 triangles") && e.contains("--allow-large"), "{e}");
+    assert!(TriMesh::from_file(&f, 1.0, 12).is_ok());
+}
+
+/// The paper's scene with its `[object]` and `[grasps]` tables replaced.
+fn scene_with(dir: &Path, object: &str, grasps: &str) -> PathBuf {
+    common::rewritten_scene(dir, "paper.toml", None, |text| {
+        let mut out = String::new();
+        let mut skip = false;
+        for line in text.lines() {
+            if line.starts_with('[') {
+                skip = line.starts_with("[object]") || line.starts_with("[grasps]") || line.starts_with("[checks]");
+                if line.starts_with("[object]") {
+                    out.push_str(&format!("[object]\n{object}\n"));
+                }
+                if line.starts_with("[grasps]") {
+                    out.push_str(&format!("[grasps]\n{grasps}\n"));
+                }
+            }
+            if !skip {
+                out.push_str(line);
+                out.push('\n');
+            }
+        }
+        out
+    })
+}
+
+const PAPER_GRASPS_AS_LINE: &str = "count = 10\nfirst = [0.0, -0.22, 0.05]\nlast = [0.0, 0.22, 0.05]\n\
+    rpy = [3.141592653589793, 0.0, 1.5707963267948966]\npregrasp_height = 0.15";
+
+/// The paper's box given as a 12-triangle OBJ file (its inertia from the mesh
+/// by parry3d, the box's by the closed form) gives the paper scene's metrics
+/// for all 30 runs to 1e-9 relative.
+#[test]
+fn a_box_as_a_mesh_gives_the_box_s_metrics() {
+    let dir = tempfile::tempdir().unwrap();
+    let (p, t) = box_mesh([0.15, 0.5, 0.2]);
+    write_obj(&dir.path().join("cuboid.obj"), &p, &t);
+    let object = "shape = \"mesh\"\nmesh = \"cuboid.obj\"\nmass = 0.4\nposition = [0.68, 0.46, -0.10]";
+    let scene = scene_with(dir.path(), object, PAPER_GRASPS_AS_LINE);
+    let mesh_setup = Setup::new(Scene::from_file(&scene).unwrap(), None).unwrap();
+    let box_setup = common::paper_setup(None);
+    assert!(rel(&mesh_setup.scene.object.inertia_com, &box_setup.scene.object.inertia_com) < 1e-12);
+    let mut worst = 0.0f64;
+    for task in common::paper_tasks() {
+        for (gm, gb) in mesh_setup.scene.grasps.iter().zip(&box_setup.scene.grasps) {
+            let (a, b) = (evaluate_run(&mesh_setup, &task, gm).unwrap(), evaluate_run(&box_setup, &task, gb).unwrap());
+            assert_eq!(a.status, b.status);
+            let (Some(a), Some(b)) = (a.metrics, b.metrics) else { continue };
+            for (x, y) in [(a.h_tov, b.h_tov), (a.h_tme, b.h_tme), (a.h_tem, b.h_tem)] {
+                worst = worst.max((x - y).abs() / y.abs());
+            }
+        }
+    }
+    assert!(worst < 1e-9, "largest relative difference {worst:e}");
+}
+
+/// A can stands on the table (its lowest rim on the top, its CoM above its
+/// base), is evaluated and simulated with a welded grasp, and rests without
+/// moving before it is grasped; a scene that lays it off its base or floats it is refused.
+#[test]
+fn a_cylinder_stands_is_evaluated_and_simulated() {
+    let dir = tempfile::tempdir().unwrap();
+    let can = "shape = \"cylinder\"\nradius = 0.025\nlength = 0.12\ndensity = 800.0\nposition = [0.68, 0.46, -0.14]";
+    let grasps = "count = 3\nfirst = [0.0, -0.01, 0.03]\nlast = [0.0, 0.01, 0.03]\n\
+        rpy = [3.141592653589793, 0.0, 1.5707963267948966]\npregrasp_height = 0.15";
+    let scene = scene_with(dir.path(), can, grasps);
+    let s = Scene::from_file(&scene).unwrap();
+    let expected = 800.0 * PI * 0.025f64.powi(2) * 0.12;
+    assert!((s.object.mass - expected).abs() < 1e-12 * expected);
+    let setup = Setup::new(s, None).unwrap();
+    let task = &common::paper_tasks()[1];
+    let run = evaluate_run(&setup, task, &setup.scene.grasps[1]).unwrap();
+    assert!(run.metrics.is_some(), "{:?}", run.status);
+    let sim =
+        postgrasp::sim::simulate_run(&setup, task, &setup.scene.grasps[1], &postgrasp::sim::SimOptions::default())
+            .unwrap();
+    let start = sim.log[0].base_from_object.translation.vector;
+    let before: f64 = sim
+        .log
+        .iter()
+        .take_while(|l| !l.attached)
+        .map(|l| (l.base_from_object.translation.vector - start).norm())
+        .fold(0.0, f64::max);
+    assert!(before < 1e-4, "the can moved {before:e} m before the grasp");
+    assert!(sim.summary.status.label() == "ok", "{:?}", sim.summary.status);
+    // Floating 1 cm above the table; lying on its side at a standing height;
+    // tilted by 0.3 rad onto its rim, which touches the table at one point that its CoM is not above.
+    let tilt: f64 = 0.3;
+    let z = -0.20 + 0.06 * tilt.cos() + 0.025 * tilt.sin();
+    let tilted = format!(
+        "shape = \"cylinder\"\nradius = 0.025\nlength = 0.12\ndensity = 800.0\nposition = [0.68, 0.46, {z:?}]\nrpy = [{tilt:?}, 0.0, 0.0]"
+    );
+    for (object, says) in [
+        (can.replace("-0.14", "-0.13"), "must stand on the table".to_string()),
+        (format!("{can}\nrpy = [1.5707963267948966, 0.0, 0.0]"), "must stand on the table".to_string()),
+        (tilted, format!("{:.6} m beside", (0.06 * tilt.sin() - 0.025 * tilt.cos()).abs())),
+    ] {
+        let bad = scene_with(dir.path(), &object, grasps);
+        let e = Scene::from_file(&bad).err().unwrap().to_string();
+        assert!(e.contains(&says), "{e}");
+    }
+    // Where the filter would take it as a box, it says so.
+    let o = common::bin()
+        .args(["pareto", "--task", "tasks/task1.toml", "--scene"])
+        .arg(&scene)
+        .arg("--out")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("object.shape") && e.contains("cylinder"), "{e}");
+    assert!(!dir.path().join("out").exists());
+}
+
+/// The recordings draw the object as its shape: the shipped can as a
+/// cylinder of its size, a mesh object as its triangles (each vertex once).
+#[test]
+fn recordings_show_the_object_s_shape() {
+    use foxglove::Decode;
+    let dir = tempfile::tempdir().unwrap();
+    let (p, t) = prism(7, 0.03, 0.1);
+    write_obj(&dir.path().join("prism.obj"), &p, &t);
+    let prism_scene = scene_with(
+        dir.path(),
+        "shape = \"mesh\"\nmesh = \"prism.obj\"\ndensity = 700.0\nposition = [0.68, 0.46, -0.15]",
+        "count = 1\nfirst = [0.0, 0.0, 0.03]\nlast = [0.0, 0.0, 0.03]\n\
+         rpy = [3.141592653589793, 0.0, 1.5707963267948966]\npregrasp_height = 0.15",
+    );
+    for (scene, name) in [(common::repo("scenes/can.toml"), "can"), (prism_scene, "prism")] {
+        let out = dir.path().join(name);
+        let o = common::bin()
+            .args(["simulate", "--task", "tasks/task2.toml", "--grasp", "1", "--scene"])
+            .arg(&scene)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let bytes = std::fs::read(out.join("task2_g01.mcap")).unwrap();
+        common::validate_mcap(&bytes).unwrap();
+        let mut seen = 0;
+        for m in mcap::MessageStream::new(&bytes).unwrap() {
+            let m = m.unwrap();
+            if m.channel.topic != "/scene" {
+                continue;
+            }
+            let u = foxglove::messages::SceneUpdate::decode(&m.data[..]).unwrap();
+            let object = u.entities.iter().find(|e| e.id == "object").expect("the object entity");
+            assert!(object.cubes.is_empty(), "{name} drawn as a box");
+            if name == "can" {
+                let s = object.cylinders[0].size.as_ref().unwrap();
+                assert_eq!((s.x, s.y, s.z), (0.066, 0.066, 0.122));
+            } else {
+                let tri = &object.triangles[0];
+                assert_eq!(tri.points.len(), p.len());
+                assert_eq!(tri.indices.len(), 3 * t.len());
+            }
+            seen += 1;
+        }
+        assert!(seen > 10, "{name}: {seen} scene updates");
+    }
+}
