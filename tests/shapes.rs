@@ -222,7 +222,8 @@ fn a_box_as_a_mesh_gives_the_box_s_metrics() {
 
 /// A can stands on the table (its lowest rim on the top, its CoM above its
 /// base), is evaluated and simulated with a welded grasp, and rests without
-/// moving before it is grasped; a scene that lays it off its base or floats it is refused.
+/// moving before it is grasped; a scene that lays it off its base or floats it
+/// is refused, and so is the grip objective (flat pads on flat faces so far).
 #[test]
 fn a_cylinder_stands_is_evaluated_and_simulated() {
     let dir = tempfile::tempdir().unwrap();
@@ -265,9 +266,9 @@ fn a_cylinder_stands_is_evaluated_and_simulated() {
         let e = Scene::from_file(&bad).err().unwrap().to_string();
         assert!(e.contains(&says), "{e}");
     }
-    // Where the filter would take it as a box, it says so.
+    // The grip model takes flat faces so far: it says so.
     let o = common::bin()
-        .args(["pareto", "--task", "tasks/task1.toml", "--scene"])
+        .args(["pareto", "--task", "tasks/task1.toml", "--objectives", "tov,grip", "--scene"])
         .arg(&scene)
         .arg("--out")
         .arg(dir.path().join("out"))
@@ -275,7 +276,7 @@ fn a_cylinder_stands_is_evaluated_and_simulated() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     let e = String::from_utf8_lossy(&o.stderr);
-    assert!(e.contains("object.shape") && e.contains("cylinder"), "{e}");
+    assert!(e.contains("grip model") && e.contains("cylinder"), "{e}");
     assert!(!dir.path().join("out").exists());
 }
 
@@ -326,4 +327,76 @@ fn recordings_show_the_object_s_shape() {
         }
         assert!(seen > 10, "{name}: {seen} scene updates");
     }
+}
+
+/// The dense set on the paper's box given as a 12-triangle mesh (antipodal
+/// chords by ray casts) is the box's face grid: the same candidates, labels and
+/// poses (to 1e-9 m), and the feasibility filter says the same of each.
+#[test]
+fn a_box_as_a_mesh_has_the_box_s_dense_candidates() {
+    let dir = tempfile::tempdir().unwrap();
+    let (p, t) = box_mesh([0.15, 0.5, 0.2]);
+    write_obj(&dir.path().join("cuboid.obj"), &p, &t);
+    let object = "shape = \"mesh\"\nmesh = \"cuboid.obj\"\nmass = 0.4\nposition = [0.68, 0.46, -0.10]";
+    let mesh_setup =
+        Setup::new(Scene::from_file(&scene_with(dir.path(), object, PAPER_GRASPS_AS_LINE)).unwrap(), None).unwrap();
+    let box_setup = common::paper_setup(None);
+    let (a, b) = (mesh_setup.scene.dense_grasps(), box_setup.scene.dense_grasps());
+    assert_eq!(a.len(), b.len());
+    assert!(a.len() > 50, "{} candidates", a.len());
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x.label, y.label);
+        let d = (x.object_from_grasp.translation.vector - y.object_from_grasp.translation.vector).norm();
+        assert!(d < 1e-9, "{}: {d:e} m apart", x.label);
+        assert_eq!(x.object_from_grasp.rotation, y.object_from_grasp.rotation);
+    }
+    let task = &common::paper_tasks()[1];
+    let ra = postgrasp::pipeline::comparison::evaluate_candidates(&mesh_setup, task, &a, &|| {}).unwrap();
+    let rb = postgrasp::pipeline::comparison::evaluate_candidates(&box_setup, task, &b, &|| {}).unwrap();
+    let label = |o: &postgrasp::pipeline::feasibility::CandidateOutcome| {
+        o.rejection.as_ref().map_or("ok".to_string(), |r| r.label().to_string())
+    };
+    let (la, lb): (Vec<String>, Vec<String>) = (ra.iter().map(label).collect(), rb.iter().map(label).collect());
+    assert_eq!(la, lb);
+    assert!(la.iter().any(|l| l == "ok") && la.iter().any(|l| l == "gripper_width"), "{la:?}");
+}
+
+/// On the shipped can, `pareto --grasps dense` finds antipodal grasps: each
+/// candidate's width between the pads is the cylinder's chord in closed form
+/// (2 √(r² − d²) across, the length along the axis), some are feasible and on
+/// a front, and grasps squeezing it against the table are rejected there.
+#[test]
+fn the_can_has_antipodal_grasps_that_pareto_compares() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = common::bin()
+        .args(["pareto", "--quiet", "--grasps", "dense", "--task", "tasks/task2.toml", "--scene", "scenes/can.toml"])
+        .arg("--out")
+        .arg(dir.path())
+        .current_dir(common::repo("."))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("report/pareto_task2.json")).unwrap()).unwrap();
+    let (radius, length) = (0.033, 0.122);
+    let mut checked = 0;
+    for c in r["candidates"].as_array().unwrap() {
+        let p = common::vec3(&common::json_f64s(&c["position_in_object"]));
+        let y = common::vec3(&common::json_f64s(&c["closing_axis_in_object"]));
+        let Some(w) = c["closing_width"].as_f64() else { continue };
+        let want = if y.z.abs() > 0.5 {
+            length
+        } else {
+            // Distance of the closing line from the can's axis, in the horizontal plane.
+            let across = Vector3::new(-y.y, y.x, 0.0);
+            let d = Vector3::new(p.x, p.y, 0.0).dot(&across);
+            2.0 * (radius * radius - d * d).sqrt()
+        };
+        assert!((w - want).abs() < 1e-9, "{}: width {w} against {want}", c["label"]);
+        checked += 1;
+    }
+    assert!(checked > 20, "{checked} widths");
+    assert!(r["feasible_count"].as_u64().unwrap() > 0, "no feasible grasp: {}", r["rejected_by"]);
+    assert!(!r["front"].as_array().unwrap().is_empty());
+    assert!(r["rejected_by"]["table_collision"].as_u64().unwrap_or(0) > 0, "{}", r["rejected_by"]);
 }

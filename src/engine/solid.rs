@@ -98,3 +98,124 @@ pub fn collider(solid: &Solid) -> ColliderBuilder {
         }
     }
 }
+
+/// Where a line crosses a solid once: it enters at `enter` and leaves at
+/// `leave` (distances along the line's unit direction), with the outward
+/// normals there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Chord {
+    /// Where the line enters (m along it).
+    pub enter: f64,
+    /// Where it leaves (m along it).
+    pub leave: f64,
+    /// The outward normal where it enters.
+    pub normal_enter: Vector3<f64>,
+    /// The outward normal where it leaves.
+    pub normal_leave: Vector3<f64>,
+}
+
+/// Ray and contact queries on a solid (parry3d), built once: its surface for
+/// rays (the mesh's triangles, or the primitive), its body for penetration
+/// (a mesh's convex decomposition, so a concave object's hollow stays empty).
+pub struct SolidQuery {
+    surface: parry3d_f64::shape::SharedShape,
+    body: parry3d_f64::shape::SharedShape,
+    /// The shapes' frame in the solid's (parry's cylinder runs along y).
+    local: rapier3d_f64::math::Pose,
+}
+
+/// At most this many surface crossings along one line.
+const MAX_CROSSINGS: usize = 64;
+
+impl SolidQuery {
+    /// The queries of `solid`.
+    #[must_use]
+    pub fn new(solid: &Solid) -> SolidQuery {
+        SolidQuery::build(solid, true)
+    }
+
+    /// Rays only: a mesh's body is its surface (no convex decomposition made).
+    #[must_use]
+    pub fn rays_only(solid: &Solid) -> SolidQuery {
+        SolidQuery::build(solid, false)
+    }
+
+    fn build(solid: &Solid, body: bool) -> SolidQuery {
+        use parry3d_f64::shape::SharedShape;
+        use rapier3d_f64::math::{Pose as GPose, Rotation};
+        let (shape, local) = match solid {
+            Solid::Box { size } => (SharedShape::cuboid(size.x / 2.0, size.y / 2.0, size.z / 2.0), GPose::IDENTITY),
+            Solid::Cylinder { radius, length } => (
+                SharedShape::cylinder(length / 2.0, *radius),
+                GPose::from_rotation(Rotation::from_rotation_x(std::f64::consts::FRAC_PI_2)),
+            ),
+            Solid::Sphere { radius } => (SharedShape::ball(*radius), GPose::IDENTITY),
+            Solid::Mesh(mesh) => {
+                let v: Vec<_> = mesh.vertices.iter().map(|p| vec_to_glam(&p.coords)).collect();
+                let surface = SharedShape::trimesh(v.clone(), mesh.triangles.clone())
+                    .unwrap_or_else(|_| SharedShape::convex_decomposition(&v, &mesh.triangles));
+                let body = if body { SharedShape::convex_decomposition(&v, &mesh.triangles) } else { surface.clone() };
+                return SolidQuery { surface, body, local: GPose::IDENTITY };
+            }
+        };
+        SolidQuery { surface: shape.clone(), body: shape, local }
+    }
+
+    /// Every chord of the line `origin + s dir` (solid frame, `dir` a unit
+    /// vector) through the solid, for |s| up to `reach`, in order along it.
+    #[must_use]
+    pub fn chords(&self, origin: &Vector3<f64>, dir: &Vector3<f64>, reach: f64) -> Vec<Chord> {
+        use parry3d_f64::query::Ray;
+        let d = vec_to_glam(dir);
+        let mut s = -reach;
+        let mut hits: Vec<(f64, Vector3<f64>)> = Vec::new();
+        while hits.len() < MAX_CROSSINGS {
+            let ray = Ray::new(vec_to_glam(&(origin + dir * s)), d);
+            let Some(hit) = self.surface.cast_ray_and_get_normal(&self.local, &ray, 2.0 * reach, false) else {
+                break;
+            };
+            s += hit.time_of_impact;
+            if s > reach {
+                break;
+            }
+            hits.push((s, vec_from_glam(hit.normal)));
+            s += 1e-9;
+        }
+        // Crossings alternate in and out of a closed surface; each normal is
+        // made outward by its role (against the line going in, along it going out).
+        hits.chunks_exact(2)
+            .map(|p| {
+                let (enter, n0) = p[0];
+                let (leave, n1) = p[1];
+                let n0 = if n0.dot(dir) > 0.0 { -n0 } else { n0 };
+                let n1 = if n1.dot(dir) < 0.0 { -n1 } else { n1 };
+                Chord { enter, leave, normal_enter: n0, normal_leave: n1 }
+            })
+            .collect()
+    }
+
+    /// The width of the solid along the unit `dir` through `point` (solid
+    /// frame), if `point` is inside it: the chord that holds it.
+    #[must_use]
+    pub fn width_through(&self, point: &Vector3<f64>, dir: &Vector3<f64>, reach: f64) -> Option<Chord> {
+        self.chords(point, dir, reach).into_iter().find(|c| c.enter <= 1e-12 && c.leave >= -1e-12)
+    }
+
+    /// How deep (m, > 0) a box of `half_extents` at `pose` (solid frame)
+    /// reaches into the solid's body, if it does.
+    #[must_use]
+    pub fn penetration(&self, half_extents: &Vector3<f64>, pose: &crate::spatial::Pose) -> Option<f64> {
+        let part = parry3d_f64::shape::Cuboid::new(vec_to_glam(half_extents));
+        let c = parry3d_f64::query::contact(
+            &crate::engine::convert::pose_to_glam(pose),
+            &part,
+            &self.local,
+            self.body.as_ref(),
+            0.0,
+        );
+        match c {
+            Ok(Some(c)) if c.dist < 0.0 => Some(-c.dist),
+            _ => None,
+        }
+    }
+}

@@ -112,7 +112,6 @@ pub fn evaluate_candidates(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<CandidateOutcome>, Error> {
     setup.scene.require_gripper(FILTER_NEEDS)?;
-    setup.scene.require_box(FILTER_NEEDS)?;
     let geometry = TableClearance::new(setup);
     grasps
         .par_iter()
@@ -167,6 +166,12 @@ pub fn pareto_report(
     for (k, &i) in ok.iter().enumerate() {
         slot[i] = Some(k);
     }
+    let object = &setup.scene.object;
+    let rays = (!object.is_box()).then(|| crate::engine::solid::SolidQuery::rays_only(&object.solid));
+    let width = |g: &Grasp| match &rays {
+        None => g.closing_width(&object.size),
+        Some(q) => crate::pipeline::feasibility::closing_width_of(q, g, &object.solid),
+    };
     let mut rejected_by = BTreeMap::new();
     let mut candidates = Vec::with_capacity(grasps.len());
     for (i, (g, o)) in grasps.iter().zip(outcomes).enumerate() {
@@ -183,7 +188,7 @@ pub fn pareto_report(
             quaternion_in_object: [q.i, q.j, q.k, q.w],
             approach_in_object: r.column(2).into_owned().into(),
             closing_axis_in_object: r.column(1).into_owned().into(),
-            closing_width: g.closing_width(&setup.scene.object.size),
+            closing_width: width(g),
             feasible: k.is_some(),
             status: o.rejection.as_ref().map_or("ok", Rejection::label).to_string(),
             reason: o.rejection.as_ref().map(Rejection::describe),

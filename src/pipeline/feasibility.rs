@@ -6,6 +6,7 @@
 //! the table (box contact queries, `crate::engine::contact`) at the grasp, along
 //! the descent (fingers open) and along the task (closed on the object).
 
+use nalgebra::Vector3;
 use serde::Serialize;
 
 use crate::dynamics::rnea;
@@ -133,10 +134,12 @@ impl Rejection {
     }
 }
 
-/// The table as a box and the gripper's parts wide open, for the table checks.
+/// The table as a box and the gripper's parts wide open, for the table
+/// checks; and the object's ray and contact queries when it is not a box.
 pub struct TableClearance {
     table: (BoxShape, Pose),
     open: [GripperPart; 3],
+    object: Option<crate::engine::solid::SolidQuery>,
 }
 
 fn shape(part: &GripperPart) -> BoxShape {
@@ -149,9 +152,11 @@ impl TableClearance {
     pub fn new(setup: &Setup) -> TableClearance {
         let t = &setup.scene.table;
         let tpose = Pose::from_parts(nalgebra::Translation3::from(t.position), nalgebra::Rotation3::identity());
+        let o = &setup.scene.object;
         TableClearance {
             table: (BoxShape { half_extents: t.size / 2.0 }, tpose),
             open: setup.scene.gripper.parts(setup.scene.gripper.max_opening),
+            object: (!o.is_box()).then(|| crate::engine::solid::SolidQuery::new(&o.solid)),
         }
     }
 
@@ -178,13 +183,31 @@ impl TableClearance {
     }
 }
 
+/// The object's width between the pads of `grasp`: the chord of the line
+/// along the tool's closing axis (y) through the grasp point, by ray casts on
+/// `solid`; `None` when the point is not inside it.
+#[must_use]
+pub fn closing_width_of(
+    query: &crate::engine::solid::SolidQuery,
+    grasp: &Grasp,
+    solid: &crate::model::Solid,
+) -> Option<f64> {
+    let p = grasp.object_from_grasp.translation.vector;
+    let y = grasp.object_from_grasp.rotation * Vector3::y();
+    let reach = solid.bounding_box().0.norm() + p.norm() + 1.0;
+    query.width_through(&p, &y, reach).map(|c| c.leave - c.enter)
+}
+
 /// The checks that need no path: the opening range, the gripper inside the
 /// object, and the gripper inside the table at the grasp (the object standing where the scene puts it).
 #[must_use]
 pub fn check_grasp_geometry(setup: &Setup, geometry: &TableClearance, grasp: &Grasp) -> Option<Rejection> {
     let g = &setup.scene.gripper;
     let size = setup.scene.object.size;
-    let width = grasp.closing_width(&size);
+    let width = match &geometry.object {
+        None => grasp.closing_width(&size),
+        Some(q) => closing_width_of(q, grasp, &setup.scene.object.solid),
+    };
     let w = match width {
         Some(w) if w >= g.min_opening && w <= g.max_opening => w,
         _ => return Some(Rejection::GripperWidth { width, min: g.min_opening, max: g.max_opening }),
@@ -193,7 +216,11 @@ pub fn check_grasp_geometry(setup: &Setup, geometry: &TableClearance, grasp: &Gr
     let obj = BoxShape { half_extents: size / 2.0 };
     for p in &closed {
         let pose = grasp.object_from_grasp * p.tool_from_part;
-        if let Some(depth) = penetration(&shape(p), &pose, &obj, &Pose::identity()) {
+        let depth = match &geometry.object {
+            None => penetration(&shape(p), &pose, &obj, &Pose::identity()),
+            Some(q) => q.penetration(&p.half_extents, &pose),
+        };
+        if let Some(depth) = depth {
             if depth > PENETRATION_TOLERANCE {
                 return Some(Rejection::InObject { part: p.name.to_string(), depth });
             }

@@ -503,7 +503,6 @@ pub fn evaluate_units(
     use rayon::prelude::*;
     if feasibility == Feasibility::Filter {
         base.scene.require_gripper(crate::pipeline::comparison::FILTER_NEEDS)?;
-        base.scene.require_box(crate::pipeline::comparison::FILTER_NEEDS)?;
     }
     let worlds: Vec<_> = selected
         .iter()

@@ -326,7 +326,6 @@ pub fn resolve_grasps(
         GraspSource::Scene => (scene.grasps.as_slice().into(), "scene".into(), format!("the scene {}", scene.source)),
         GraspSource::Dense => {
             scene.require_gripper("--grasps dense (the candidates are inset by the fingers' width)")?;
-            scene.require_box("--grasps dense (the candidates lie on the box's faces)")?;
             let n = scene.grasp_space.count(&scene.object.size, scene.gripper.finger[0]);
             let field = format!("{}: grasp_space.spacing", scene.source);
             limits.check_input(&field, "dense candidates", n, limits.candidates)?;

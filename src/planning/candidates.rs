@@ -309,6 +309,90 @@ impl GraspSpace {
     }
 }
 
+/// The friction coefficient of the antipodal sampler's cones when the scene's
+/// `[gripper]` gives none.
+pub const DEFAULT_CONE_FRICTION: f64 = 0.5;
+
+impl GraspSpace {
+    /// The dense set on any solid, by antipodal chords: for each approached
+    /// side (`top`, `±x`, `±y`, object axes of the solid's bounding box) and
+    /// each closing axis across it, the plane `depth` below the solid's extreme
+    /// along the approach, lines along the closing axis at `spacing` across
+    /// the other axis (inset by half the finger's width, as on a box), and
+    /// every chord of each line through the solid (parry3d ray casts) whose
+    /// two outward normals lie within the friction cone (`mu`) of the closing
+    /// axis; the grasp point at the chord's middle. Widths are left to the
+    /// feasibility filter, which names a grasp too wide or too narrow. On a
+    /// box this is the face grid of [`GraspSpace::candidates`], point for
+    /// point. Labels as there, with `#k` after the line's k-th chord (k > 1)
+    /// of a concave solid; `None` when `stop` says so.
+    #[allow(clippy::too_many_arguments)]
+    pub fn antipodal_until(
+        &self,
+        query: &crate::engine::solid::SolidQuery,
+        bounds: (Vector3<f64>, Vector3<f64>),
+        finger_width: f64,
+        mu: f64,
+        pregrasp_distance: f64,
+        stop: fn() -> bool,
+    ) -> Option<Vec<Grasp>> {
+        let (extent, centre) = bounds;
+        let digits = ((-self.spacing.log10()).ceil().max(0.0) as usize).clamp(3, 12);
+        let h = extent / 2.0;
+        let reach = extent.norm() + 1.0;
+        let cone = 1.0 / mu.hypot(1.0);
+        let axis_name = ["x", "y", "z"];
+        let mut out = Vec::new();
+        for face in FACES.iter().filter(|f| self.approaches.iter().any(|a| a == *f)) {
+            let (a, sign) = face_axis(face);
+            let others: Vec<usize> = (0..3).filter(|&k| k != a).collect();
+            for (c, s) in [(others[0], others[1]), (others[1], others[0])] {
+                let half_span = h[s] - finger_width / 2.0;
+                if half_span < 0.0 {
+                    continue;
+                }
+                let n = (2.0 * half_span / self.spacing + 1e-9).floor() as usize + 1;
+                for flip in if self.both_flips { &[1.0, -1.0][..] } else { &[1.0][..] } {
+                    let z = -Vector3::ith(a, sign);
+                    let y = Vector3::ith(c, *flip);
+                    let rot = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[y.cross(&z), y, z]));
+                    for k in 0..n {
+                        if out.len() % 4096 == 0 && stop() {
+                            return None;
+                        }
+                        let u = (k as f64 - (n - 1) as f64 / 2.0) * self.spacing;
+                        let mut p = centre;
+                        p[a] = centre[a] + sign * (h[a] - self.depth);
+                        p[s] = centre[s] + u;
+                        p[c] = centre[c];
+                        let chords = query.chords(&p, &y, reach);
+                        let many = chords.len() > 1;
+                        for (j, ch) in chords.iter().enumerate() {
+                            if -ch.normal_enter.dot(&y) < cone || ch.normal_leave.dot(&y) < cone {
+                                continue;
+                            }
+                            let mut q = p;
+                            q[c] += y[c] * (ch.enter + ch.leave) / 2.0;
+                            let mut label = format!(
+                                "{face} close-{}{} {}={u:+.digits$}",
+                                axis_name[c],
+                                if *flip > 0.0 { "+" } else { "-" },
+                                axis_name[s]
+                            );
+                            if many {
+                                label.push_str(&format!(" #{}", j + 1));
+                            }
+                            let pose = Pose::from_parts(Translation3::from(q), rot);
+                            out.push(Grasp::new(out.len() + 1, label, pose, pregrasp_distance));
+                        }
+                    }
+                }
+            }
+        }
+        Some(out)
+    }
+}
+
 /// The object axis a face is normal to, and the side.
 fn face_axis(face: &str) -> (usize, f64) {
     match face {

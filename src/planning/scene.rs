@@ -417,13 +417,22 @@ impl Scene {
     /// The dense candidate set of `[grasp_space]` on this scene's object.
     #[must_use]
     pub fn dense_grasps(&self) -> Vec<Grasp> {
-        self.grasp_space.candidates(&self.object.size, self.gripper.finger[0], self.pregrasp_height)
+        self.dense_grasps_until(|| false).unwrap_or_default()
     }
 
-    /// [`Scene::dense_grasps`], stopped (`None`) when `stop` says so.
+    /// [`Scene::dense_grasps`], stopped (`None`) when `stop` says so: the
+    /// face grid on a box, antipodal chords on any other solid
+    /// ([`crate::planning::GraspSpace::antipodal_until`]; friction cones of
+    /// `[gripper] friction`, else [`crate::planning::candidates::DEFAULT_CONE_FRICTION`]).
     #[must_use]
     pub fn dense_grasps_until(&self, stop: fn() -> bool) -> Option<Vec<Grasp>> {
-        self.grasp_space.candidates_until(&self.object.size, self.gripper.finger[0], self.pregrasp_height, stop)
+        let (finger, pre) = (self.gripper.finger[0], self.pregrasp_height);
+        if self.object.is_box() {
+            return self.grasp_space.candidates_until(&self.object.size, finger, pre, stop);
+        }
+        let query = crate::engine::solid::SolidQuery::rays_only(&self.object.solid);
+        let mu = self.gripper.friction.unwrap_or(crate::planning::candidates::DEFAULT_CONE_FRICTION);
+        self.grasp_space.antipodal_until(&query, self.object.solid.bounding_box(), finger, mu, pre, stop)
     }
 
     /// Path of the URDF, resolved against the scene's directory (`None`: the embedded default).
@@ -500,7 +509,7 @@ fn object(
     check_finite(source, "object.rpy", &o.rpy)?;
     use crate::model::urdf::{MAX_LENGTH, MAX_MASS};
     let length = |field: &str, x: Option<f64>, shape: &str| -> Result<f64, Error> {
-        let x = x.ok_or_else(|| bad(field, format!("missing: a {shape} needs it")))?;
+        let x = x.ok_or_else(|| bad(field, format!("missing field: a {shape} needs it")))?;
         check_finite(source, field, &[x])?;
         if x <= 0.0 || x > MAX_LENGTH {
             return Err(bad(field, format!("must be positive (m) and at most {MAX_LENGTH:e}, got {x:?}")));
@@ -522,7 +531,7 @@ fn object(
                 ("mesh", o.mesh.is_some()),
                 ("scale", o.scale.is_some()),
             ])?;
-            let size = o.size.ok_or_else(|| bad("object.size", "missing: a box needs it".into()))?;
+            let size = o.size.ok_or_else(|| bad("object.size", "missing field: a box needs it".into()))?;
             check_finite(source, "object.size", &size)?;
             if size.iter().any(|&x| x <= 0.0 || x > MAX_LENGTH) {
                 return Err(bad(
@@ -550,8 +559,10 @@ fn object(
         }
         "mesh" => {
             unused(&[("size", o.size.is_some()), ("radius", o.radius.is_some()), ("length", o.length.is_some())])?;
-            let file =
-                o.mesh.as_ref().ok_or_else(|| bad("object.mesh", "missing: a mesh object needs its file".into()))?;
+            let file = o
+                .mesh
+                .as_ref()
+                .ok_or_else(|| bad("object.mesh", "missing field: a mesh object needs its file".into()))?;
             let path = match dir {
                 Some(d) if file.is_relative() => d.join(file),
                 _ => file.clone(),
@@ -589,7 +600,7 @@ fn object(
             d * v
         }
         (Some(_), Some(_)) => return Err(bad("object.density", "give mass or density, not both".into())),
-        (None, None) => return Err(bad("object.mass", "missing: give mass (kg) or density (kg/m³)".into())),
+        (None, None) => return Err(bad("object.mass", "missing field: give mass (kg) or density (kg/m³)".into())),
     };
     if mass <= 0.0 || mass > MAX_MASS {
         return Err(bad("object.mass", format!("must be positive (kg) and at most {MAX_MASS:e}, got {mass:?}")));

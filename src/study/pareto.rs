@@ -56,7 +56,6 @@ impl Study for Comparison {
             inputs.setup.scene.ik.integrator = i;
         }
         inputs.setup.scene.require_gripper(crate::pipeline::comparison::FILTER_NEEDS)?;
-        inputs.setup.scene.require_box(crate::pipeline::comparison::FILTER_NEEDS)?;
         check_grip_objective(&request.objectives, inputs)?;
         Ok(Comparison { base, weights })
     }

@@ -101,7 +101,6 @@ impl Study for Robustness {
         inputs.setup.scene.ik.integrator = request.integrator.unwrap_or(Integrator::Taylor);
         if request.feasibility == Feasibility::Filter {
             inputs.setup.scene.require_gripper(crate::pipeline::comparison::FILTER_NEEDS)?;
-            inputs.setup.scene.require_box(crate::pipeline::comparison::FILTER_NEEDS)?;
         }
         let vary = parse_vary(&request.vary).map_err(|e| BadInput(format!("--vary: {e}")))?;
         if vary.iter().any(|v| v.key == crate::planning::variation::VaryKey::TaskTimeLaw) {
