@@ -15,7 +15,9 @@ pub(crate) mod time_law;
 pub(crate) mod trajectory;
 pub mod variation;
 
-pub use candidates::{file_safe, load_candidate_file, unit_quaternion, GraspSelection, GraspSource, GraspSpace};
+pub use candidates::{
+    file_safe, load_candidate_file, unit_quaternion, GraspSelection, GraspSource, GraspSpace, DEFAULT_CONE_FRICTION,
+};
 pub use grasp::Grasp;
 pub use gripper::{GraspModel, Gripper, GripperPart, PadPatch};
 pub use limits::Limits;

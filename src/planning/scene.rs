@@ -423,7 +423,7 @@ impl Scene {
     /// [`Scene::dense_grasps`], stopped (`None`) when `stop` says so: the
     /// face grid on a box, antipodal chords on any other solid
     /// ([`crate::planning::GraspSpace::antipodal_until`]; friction cones of
-    /// `[gripper] friction`, else [`crate::planning::candidates::DEFAULT_CONE_FRICTION`]).
+    /// `[gripper] friction`, else [`crate::planning::DEFAULT_CONE_FRICTION`]).
     #[must_use]
     pub fn dense_grasps_until(&self, stop: fn() -> bool) -> Option<Vec<Grasp>> {
         let (finger, pre) = (self.gripper.finger[0], self.pregrasp_height);
