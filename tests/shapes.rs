@@ -400,3 +400,46 @@ fn the_can_has_antipodal_grasps_that_pareto_compares() {
     assert!(!r["front"].as_array().unwrap().is_empty());
     assert!(r["rejected_by"]["table_collision"].as_u64().unwrap_or(0) > 0, "{}", r["rejected_by"]);
 }
+
+/// The shipped mug (concave, with a handle) and bottle (long), as
+/// tools/gen_objects.py writes them: their meshes pass the checks, the mug's
+/// CoM sits towards its handle and its volume is the cup's and the bars' in
+/// closed form; the dense set holds feasible grasps across each, and one of
+/// them simulated settles within half a millimetre, stands still until the
+/// grasp and ends ok.
+#[test]
+fn the_shipped_mug_and_bottle_are_grasped_and_simulated() {
+    let task = &common::paper_tasks()[1];
+    for name in ["mug", "bottle"] {
+        let setup = Setup::new(Scene::from_file(&common::repo(&format!("scenes/{name}.toml"))).unwrap(), None).unwrap();
+        let o = &setup.scene.object;
+        let Solid::Mesh(mesh) = &o.solid else { panic!("{name} is a mesh") };
+        if name == "mug" {
+            // A 32-gon cup (circumradius 40 mm outside, 35 mm inside, 95 mm tall, 8 mm base) and three bars.
+            let polygon = |r: f64| 16.0 * r * r * (2.0 * PI / 32.0).sin();
+            let cup = polygon(0.040) * 0.095 - polygon(0.035) * (0.095 - 0.008);
+            let face = 0.040 * (PI / 32.0).cos();
+            let bars = 2.0 * (0.030 - 1e-4) * 0.006 * 0.010 + 0.008 * 0.006 * 0.055;
+            assert!((mesh.volume() - cup - bars).abs() < 1e-9 * (cup + bars), "{} vs {}", mesh.volume(), cup + bars);
+            assert!(o.com.x > 1e-3 && o.com.x < face, "the mug's CoM {:?}", o.com);
+        }
+        let grasps = setup.scene.dense_grasps();
+        let outcomes = postgrasp::pipeline::comparison::evaluate_candidates(&setup, task, &grasps, &|| {}).unwrap();
+        let feasible: Vec<usize> = (0..grasps.len()).filter(|&i| outcomes[i].rejection.is_none()).collect();
+        assert!(feasible.len() >= 4, "{name}: {} feasible of {}", feasible.len(), grasps.len());
+        let g = &grasps[feasible[feasible.len() / 2]];
+        let sim = postgrasp::sim::simulate_run(&setup, task, g, &postgrasp::sim::SimOptions::default()).unwrap();
+        // The triangle mesh settles on the table in its first half second
+        // (the mug by 0.32 mm, its CoM off its axis), then stands still.
+        let at = |t: f64| sim.log.iter().find(|l| l.t >= t).unwrap().base_from_object.translation.vector;
+        let (start, settled) = (at(0.0), at(0.5));
+        let before: Vec<&postgrasp::sim::StepLog> = sim.log.iter().take_while(|l| !l.attached).collect();
+        let settle = (settled - start).norm();
+        let after =
+            before.iter().filter(|l| l.t >= 0.5).map(|l| (l.base_from_object.translation.vector - settled).norm());
+        let after = after.fold(0.0, f64::max);
+        assert!(settle < 5e-4, "{name} settled by {settle:e} m");
+        assert!(after < 1e-5, "{name} moved {after:e} m after settling, before the grasp");
+        assert_eq!(sim.summary.status.label(), "ok", "{name} {}: {:?}", g.label, sim.summary.status);
+    }
+}

@@ -84,8 +84,8 @@ fn glam_matrix(m: &rapier3d_f64::math::Matrix) -> Matrix3<f64> {
 }
 
 /// A collider builder of `solid` in its own frame: a cuboid, a cylinder turned
-/// onto z, a ball, or a convex decomposition of the mesh (parry's V-HACD), so
-/// a concave object is concave in the simulation too.
+/// onto z, a ball, or the mesh's own triangles, so a concave object is
+/// concave in the simulation too.
 pub fn collider(solid: &Solid) -> ColliderBuilder {
     match solid {
         Solid::Box { size } => ColliderBuilder::cuboid(size.x / 2.0, size.y / 2.0, size.z / 2.0),
@@ -93,8 +93,14 @@ pub fn collider(solid: &Solid) -> ColliderBuilder {
             .rotation(vec_to_glam(&Vector3::new(std::f64::consts::FRAC_PI_2, 0.0, 0.0))),
         Solid::Sphere { radius } => ColliderBuilder::ball(*radius),
         Solid::Mesh(mesh) => {
+            // The triangles themselves: exact where the object stands and where
+            // it is touched (a convex decomposition's voxels, 64 across by
+            // default, left the mug's base 1.5 mm uneven: it rocked and slid on
+            // the table before the grasp). Contacts of a triangle mesh with the
+            // convex table and pads are supported; with another mesh they are not needed.
             let v: Vec<_> = mesh.vertices.iter().map(|p| vec_to_glam(&p.coords)).collect();
-            ColliderBuilder::convex_decomposition(&v, &mesh.triangles)
+            ColliderBuilder::trimesh(v.clone(), mesh.triangles.clone())
+                .unwrap_or_else(|_| ColliderBuilder::convex_decomposition(&v, &mesh.triangles))
         }
     }
 }
@@ -194,11 +200,26 @@ impl SolidQuery {
             .collect()
     }
 
-    /// The width of the solid along the unit `dir` through `point` (solid
-    /// frame), if `point` is inside it: the chord that holds it.
+    /// What two pads closing along the unit `dir` through `point` (solid
+    /// frame) hold: the chord that holds the point when it is inside the
+    /// solid (a part of it); when it is in a hollow (a mug's inside), the whole
+    /// object across, from the line's first entry to its last exit, if the
+    /// solid lies on both sides; else nothing.
     #[must_use]
     pub fn width_through(&self, point: &Vector3<f64>, dir: &Vector3<f64>, reach: f64) -> Option<Chord> {
-        self.chords(point, dir, reach).into_iter().find(|c| c.enter <= 1e-12 && c.leave >= -1e-12)
+        let chords = self.chords(point, dir, reach);
+        if let Some(c) = chords.iter().find(|c| c.enter <= 1e-12 && c.leave >= -1e-12) {
+            return Some(*c);
+        }
+        match (chords.first(), chords.last()) {
+            (Some(a), Some(b)) if a.leave < 0.0 && b.enter > 0.0 => Some(Chord {
+                enter: a.enter,
+                leave: b.leave,
+                normal_enter: a.normal_enter,
+                normal_leave: b.normal_leave,
+            }),
+            _ => None,
+        }
     }
 
     /// How deep (m, > 0) a box of `half_extents` at `pose` (solid frame)

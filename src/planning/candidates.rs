@@ -319,13 +319,16 @@ impl GraspSpace {
     /// each closing axis across it, the plane `depth` below the solid's extreme
     /// along the approach, lines along the closing axis at `spacing` across
     /// the other axis (inset by half the finger's width, as on a box), and
-    /// every chord of each line through the solid (parry3d ray casts) whose
-    /// two outward normals lie within the friction cone (`mu`) of the closing
-    /// axis; the grasp point at the chord's middle. Widths are left to the
+    /// the chords of each line through the solid (parry3d ray casts), the
+    /// whole object across (first entry to last exit) and, on a concave
+    /// solid, each part the line crosses, kept when both outward normals lie
+    /// within the friction cone (`mu`) of the closing axis; the grasp point at
+    /// the chord's middle. Widths are left to the
     /// feasibility filter, which names a grasp too wide or too narrow. On a
     /// box this is the face grid of [`GraspSpace::candidates`], point for
-    /// point. Labels as there, with `#k` after the line's k-th chord (k > 1)
-    /// of a concave solid; `None` when `stop` says so.
+    /// point. Labels as there (the scanned coordinate in the object frame),
+    /// with `#k` for the k-th part a line crosses on a concave solid; `None`
+    /// when `stop` says so.
     #[allow(clippy::too_many_arguments)]
     pub fn antipodal_until(
         &self,
@@ -366,21 +369,40 @@ impl GraspSpace {
                         p[s] = centre[s] + u;
                         p[c] = centre[c];
                         let chords = query.chords(&p, &y, reach);
-                        let many = chords.len() > 1;
-                        for (j, ch) in chords.iter().enumerate() {
+                        // The pads close from outside: on the line's first entry and
+                        // last exit (the whole object across); on a concave solid
+                        // also on each part the line crosses (a mug's wall, its handle).
+                        let outer = match (chords.first(), chords.last()) {
+                            (Some(a), Some(b)) if chords.len() > 1 => Some(crate::engine::solid::Chord {
+                                enter: a.enter,
+                                leave: b.leave,
+                                normal_enter: a.normal_enter,
+                                normal_leave: b.normal_leave,
+                            }),
+                            _ => None,
+                        };
+                        let parts = chords.iter().enumerate().map(|(j, ch)| (Some(j + 1), ch));
+                        let all: Vec<(Option<usize>, &crate::engine::solid::Chord)> = outer
+                            .as_ref()
+                            .map(|o| (None, o))
+                            .into_iter()
+                            .chain(parts.map(|(j, ch)| (if chords.len() > 1 { j } else { None }, ch)))
+                            .collect();
+                        for (j, ch) in all {
                             if -ch.normal_enter.dot(&y) < cone || ch.normal_leave.dot(&y) < cone {
                                 continue;
                             }
                             let mut q = p;
                             q[c] += y[c] * (ch.enter + ch.leave) / 2.0;
                             let mut label = format!(
-                                "{face} close-{}{} {}={u:+.digits$}",
+                                "{face} close-{}{} {}={:+.digits$}",
                                 axis_name[c],
                                 if *flip > 0.0 { "+" } else { "-" },
-                                axis_name[s]
+                                axis_name[s],
+                                p[s]
                             );
-                            if many {
-                                label.push_str(&format!(" #{}", j + 1));
+                            if let Some(j) = j {
+                                label.push_str(&format!(" #{j}"));
                             }
                             let pose = Pose::from_parts(Translation3::from(q), rot);
                             out.push(Grasp::new(out.len() + 1, label, pose, pregrasp_distance));
