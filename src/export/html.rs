@@ -109,6 +109,24 @@ fn robot_model(tree: &RobotTree, chain: &Chain) -> serde_json::Value {
     json!({ "links": links, "shapes": shapes, "meshes_only": meshes_only, "skeleton": skeleton, "tip": tip })
 }
 
+/// The object's shape for the page's drawing: a primitive (`t`, its
+/// dimensions `s` as the URDF's shapes are given) or a mesh's vertices and
+/// triangles, in the object frame.
+fn object_shape(solid: &crate::model::Solid) -> serde_json::Value {
+    use crate::model::Solid;
+    match solid {
+        Solid::Box { size } => json!({ "t": "box", "s": size.as_slice() }),
+        Solid::Cylinder { radius, length } => json!({ "t": "cylinder", "s": [radius, length] }),
+        Solid::Sphere { radius } => json!({ "t": "sphere", "s": [radius] }),
+        Solid::Mesh(m) => json!({
+            "t": "mesh",
+            "s": [],
+            "v": m.vertices.iter().map(|v| [v.x, v.y, v.z]).collect::<Vec<_>>(),
+            "f": m.triangles,
+        }),
+    }
+}
+
 /// A run's replay: times, per frame the arm's joint positions and the object's
 /// pose (base frame), and the analytic joint torques, at waypoints picked
 /// evenly in time (at most [`REPLAY_FPS`] and [`MAX_FRAMES`]).
@@ -279,7 +297,7 @@ pub fn index(
     }
     let scene = json!({
         "table": { "size": s.table.size.as_slice(), "position": s.table.position.as_slice() },
-        "object": { "size": o.size.as_slice() },
+        "object": object_shape(&o.solid),
         "joints": joints,
         "robot": robot_model(&inputs.setup.tree, &inputs.setup.chain),
         "layout": format!("{}.layout.json", inputs.setup.tree.name),
@@ -347,6 +365,9 @@ function faces(t, size, X) {
     for (let k = 0; k < n; k++) { const a = 2 * Math.PI * k / n; top.push(at([r * Math.cos(a), r * Math.sin(a), l / 2])); bot.push(at([r * Math.cos(a), r * Math.sin(a), -l / 2])); }
     for (let k = 0; k < n; k++) F.push([bot[k], bot[(k + 1) % n], top[(k + 1) % n], top[k]]);
     F.push(top); F.push(bot.slice().reverse()); return F; }
+  // A mesh: its triangles, each with its outward normal (the centre of a concave solid says nothing).
+  if (t === 'mesh') return size.f.map(tr => { const P = tr.map(i => at(size.v[i])), u = P[1].map((x, i) => x - P[0][i]), w = P[2].map((x, i) => x - P[0][i]);
+    P.n = [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]]; return P; });
   return [];
 }
 function shade(c, f) { return `rgba(${Math.round(255 * c[0] * f)},${Math.round(255 * c[1] * f)},${Math.round(255 * c[2] * f)},${c[3]})`; }
@@ -355,7 +376,7 @@ function collect(list, t, size, X, colour) {
   if (t === 'sphere') { const s = proj(X.p); list.push({d: s[2], disc: [s[0], s[1], size[0] * S * zoom], fill: shade(colour, 0.9)}); return; }
   faces(t, size, X).forEach(f => {
     const m = f.reduce((a, p) => [a[0] + p[0] / f.length, a[1] + p[1] / f.length, a[2] + p[2] / f.length], [0, 0, 0]);
-    const n = rot([m[0] - X.p[0], m[1] - X.p[1], m[2] - X.p[2]]), len = Math.hypot(...n) || 1;
+    const n = rot(f.n || [m[0] - X.p[0], m[1] - X.p[1], m[2] - X.p[2]]), len = Math.hypot(...n) || 1;
     if (n[1] / len > 1e-6) return;
     const pts = f.map(proj);
     list.push({d: pts.reduce((a, p) => a + p[2], 0) / pts.length, pts, fill: shade(colour, 0.55 + 0.45 * (-n[1] / len))});
@@ -374,7 +395,11 @@ function draw() {
   g.clearRect(0, 0, view.width, view.height); if (!run) return;
   const d = run.data, k = Math.min(frame, d.t.length - 1), f = frameAt(k), T = D.scene.table, list = [];
   collect(list, 'box', T.size, {R: I3, p: T.position}, [0.75, 0.63, 0.47, 0.9]);
-  collect(list, 'box', D.scene.object.size, pose(f.o), [0.27, 0.51, 0.78, 0.95]);
+  // The object stands on the table: never behind its top, whatever the faces' mean depths say.
+  const table = Math.min(...list.map(e => e.d)), O = D.scene.object, at = list.length;
+  collect(list, O.t, O.t === 'mesh' ? O : O.s, pose(f.o), [0.27, 0.51, 0.78, 0.95]);
+  const far = Math.max(...list.slice(at).map(e => e.d)), shift = Math.max(0, far - table + 1e-9);
+  for (let i = at; i < list.length; i++) list[i].d -= shift;
   RB.shapes.forEach(s => collect(list, s.t, s.s, comp(f.P[s.l], s.P), s.c));
   list.sort((a, b) => b.d - a.d).forEach(e => {
     g.beginPath(); if (e.disc) g.arc(e.disc[0], e.disc[1], e.disc[2], 0, 2 * Math.PI);
