@@ -157,8 +157,31 @@ fn a_mesh_that_bounds_no_solid_is_refused_with_its_fault() {
     let e = err(&p[..3], &[[0, 1, 2], [0, 2, 1]]);
     assert!(e.contains("no volume"), "{e}");
     assert!(err(&p, &[]).contains("no triangles"));
-    // The size bound.
+    // Two closed boxes that run through each other: every edge is fine, the surface crosses itself.
+    let (q, u) = box_mesh([0.1, 0.1, 0.1]);
+    let shifted: Vec<[f64; 3]> = q.iter().map(|v| [v[0] + 0.05, v[1] + 0.02, v[2] + 0.01]).collect();
+    let mut both = q.clone();
+    both.extend(shifted);
+    let tris: Vec<[usize; 3]> = u.iter().copied().chain(u.iter().map(|t| t.map(|i| i + 8))).collect();
+    let m = TriMesh::from_parts(Path::new("two.obj"), &both, &tris, 1.0).unwrap();
+    let crossing = postgrasp::engine::solid::crossing_triangles(&m, 1000).unwrap();
+    assert!(crossing.is_some(), "two boxes through each other");
+    assert_eq!(postgrasp::engine::solid::crossing_triangles(&m, 0), Err(0), "the budget is kept");
+    assert_eq!(postgrasp::engine::solid::crossing_triangles(&mesh(&p, &t), 1000), Ok(None));
     let dir = tempfile::tempdir().unwrap();
+    write_obj(&dir.path().join("two.obj"), &both, &tris);
+    let scene = scene_with(
+        dir.path(),
+        "shape = \"mesh\"\nmesh = \"two.obj\"\nmass = 0.3\nposition = [0.68, 0.46, -0.15]",
+        PAPER_GRASPS_AS_LINE,
+    );
+    let out = dir.path().join("out");
+    let o = common::bin().args(["evaluate", "--scene"]).arg(&scene).arg("--out").arg(&out).output().unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("two.obj") && e.contains("cross each other"), "{e}");
+    assert!(!out.exists(), "wrote {}", out.display());
+    // The size bound.
     let f = dir.path().join("big.obj");
     write_obj(&f, &p, &t);
     let e = TriMesh::from_file(&f, 1.0, 11).err().unwrap().to_string();

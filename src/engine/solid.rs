@@ -240,3 +240,54 @@ impl SolidQuery {
         }
     }
 }
+
+/// Pairs of triangles whose boxes overlap that [`crossing_triangles`] tests at most.
+pub const CROSSING_BUDGET: usize = 2_000_000;
+
+/// The first two triangles of `mesh` (0-based, in order) that touch or cross
+/// without sharing a corner, if any: a surface that runs through itself.
+/// Pairs come from a sweep over the triangles' boxes along x; `Err(n)` when
+/// more than `budget` pairs would need the exact test (`n` tested, none found).
+pub fn crossing_triangles(mesh: &crate::model::TriMesh, budget: usize) -> Result<Option<(usize, usize)>, usize> {
+    use parry3d_f64::shape::Triangle;
+    let corners = |t: &[u32; 3]| t.map(|i| mesh.vertices[i as usize].coords);
+    let boxes: Vec<(Vector3<f64>, Vector3<f64>)> = mesh
+        .triangles
+        .iter()
+        .map(|t| {
+            let [a, b, c] = corners(t);
+            (a.inf(&b).inf(&c), a.sup(&b).sup(&c))
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..boxes.len()).collect();
+    order.sort_by(|&i, &j| boxes[i].0.x.total_cmp(&boxes[j].0.x).then(i.cmp(&j)));
+    let mut tested = 0usize;
+    let mut found: Option<(usize, usize)> = None;
+    for (k, &i) in order.iter().enumerate() {
+        for &j in &order[k + 1..] {
+            if boxes[j].0.x > boxes[i].1.x {
+                break;
+            }
+            let overlap = (1..3).all(|d| boxes[j].0[d] <= boxes[i].1[d] && boxes[i].0[d] <= boxes[j].1[d]);
+            let (ti, tj) = (&mesh.triangles[i], &mesh.triangles[j]);
+            if !overlap || ti.iter().any(|v| tj.contains(v)) {
+                continue;
+            }
+            tested += 1;
+            if tested > budget {
+                return Err(tested - 1);
+            }
+            let ([a, b, c], [d, e, f]) = (corners(ti), corners(tj));
+            let (p, q) = (
+                Triangle::new(vec_to_glam(&a), vec_to_glam(&b), vec_to_glam(&c)),
+                Triangle::new(vec_to_glam(&d), vec_to_glam(&e), vec_to_glam(&f)),
+            );
+            let id = rapier3d_f64::math::Pose::IDENTITY;
+            if parry3d_f64::query::intersection_test(&id, &p, &id, &q).is_ok_and(|x| x.intersecting) {
+                let pair = (i.min(j), i.max(j));
+                found = Some(found.map_or(pair, |f| f.min(pair)));
+            }
+        }
+    }
+    Ok(found)
+}

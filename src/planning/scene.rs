@@ -575,6 +575,20 @@ fn object(
                     format!("{}: {:e} m across, more than {MAX_LENGTH:e}", path.display(), mesh.extent()),
                 ));
             }
+            let crossing = crate::engine::solid::crossing_triangles(&mesh, crate::engine::solid::CROSSING_BUDGET);
+            match crossing {
+                Ok(Some((a, b))) => {
+                    return Err(bad(
+                        "object.mesh",
+                        format!("{}: triangles {} and {} cross each other: the surface runs through itself", path.display(), a + 1, b + 1),
+                    ))
+                }
+                Ok(None) => {}
+                Err(n) => eprintln!(
+                    "postgrasp: warning: {}: not tested for a surface that runs through itself beyond {n} pairs of triangles",
+                    path.display()
+                ),
+            }
             Solid::Mesh(mesh)
         }
         other => return Err(bad("object.shape", format!("'{other}' is not a shape: box, cylinder, sphere or mesh"))),
