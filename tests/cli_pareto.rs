@@ -187,35 +187,47 @@ fn pareto_outputs_do_not_depend_on_threads() {
 }
 
 /// A run is never `ok` in one command and rejected in another without a word:
-/// every paper grasp that `pareto` rejects at a torque limit is marked in
-/// `evaluate`'s table with pareto's own reason, and no other row is.
+/// every paper grasp that `pareto` rejects at a torque or a velocity limit is
+/// marked in `evaluate`'s table with pareto's own reason, and no other row is
+/// (task 1, and task 1 at six times its speed, where the velocities go first).
 #[test]
-fn evaluate_marks_the_runs_pareto_rejects_at_a_torque_limit() {
+fn evaluate_marks_the_runs_pareto_rejects_at_a_joint_limit() {
     let dir = tempfile::tempdir().unwrap();
-    let p = bin()
-        .args(["pareto", "--quiet", "--task", "tasks/task1.toml", "--out"])
-        .arg(dir.path().join("p"))
-        .output()
-        .unwrap();
-    assert!(p.status.success(), "{}", String::from_utf8_lossy(&p.stderr));
-    let e = bin().args(["evaluate", "--task", "tasks/task1.toml", "--out"]).arg(dir.path().join("e")).output().unwrap();
-    assert!(e.status.success(), "{}", String::from_utf8_lossy(&e.stderr));
-    let table = String::from_utf8(e.stdout).unwrap();
-    let report: Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.path().join("p/report/pareto_task1.json")).unwrap()).unwrap();
-    let mut marked = 0;
-    for c in report["candidates"].as_array().unwrap() {
-        let g = c["grasp"].as_u64().unwrap();
-        let row = table.lines().find(|l| l.split_whitespace().next() == Some(&g.to_string())).unwrap();
-        if c["status"] == "torque_limit" {
-            let reason = c["reason"].as_str().unwrap();
-            assert!(row.ends_with(&format!("ok, {reason}")), "grasp {g}: '{row}' lacks '{reason}'");
-            marked += 1;
-        } else {
-            assert!(!row.contains("torque_limit"), "grasp {g}: '{row}'");
+    // Task 1 at six times the speed: the wrist's velocity limits go first.
+    let fast = dir.path().join("fast.toml");
+    let text = std::fs::read_to_string(common::repo("tasks/task1.toml")).unwrap();
+    let text = text.replace("duration = 1.5", "duration = 0.25").replace("duration = 3.0", "duration = 0.5");
+    std::fs::write(&fast, text.replace("description = \"", "description = \"fast: ")).unwrap();
+    let mut counts = Vec::new();
+    for (task, name) in [(common::repo("tasks/task1.toml"), "task1"), (fast, "fast")] {
+        let out = dir.path().join(name);
+        let p =
+            bin().args(["pareto", "--quiet", "--task"]).arg(&task).arg("--out").arg(out.join("p")).output().unwrap();
+        assert!(p.status.success(), "{}", String::from_utf8_lossy(&p.stderr));
+        let e = bin().args(["evaluate", "--task"]).arg(&task).arg("--out").arg(out.join("e")).output().unwrap();
+        assert!(e.status.success(), "{}", String::from_utf8_lossy(&e.stderr));
+        let table = String::from_utf8(e.stdout).unwrap();
+        let json = std::fs::read_to_string(
+            out.join(format!("p/report/pareto_{}.json", if name == "fast" { "fast" } else { "task1" })),
+        );
+        let report: Value = serde_json::from_str(&json.unwrap()).unwrap();
+        let (mut torque, mut velocity) = (0, 0);
+        for c in report["candidates"].as_array().unwrap() {
+            let g = c["grasp"].as_u64().unwrap();
+            let row = table.lines().find(|l| l.split_whitespace().next() == Some(&g.to_string())).unwrap();
+            let status = c["status"].as_str().unwrap();
+            if status == "torque_limit" || status == "velocity_limit" {
+                let reason = c["reason"].as_str().unwrap();
+                assert!(row.ends_with(&format!("ok, {reason}")), "{name} grasp {g}: '{row}' lacks '{reason}'");
+                *(if status == "torque_limit" { &mut torque } else { &mut velocity }) += 1;
+            } else {
+                assert!(!row.contains("_limit"), "{name} grasp {g}: '{row}'");
+            }
         }
+        counts.push((torque, velocity));
     }
-    assert_eq!(marked, 4, "the paper's task 1: grasps 1, 2, 9 and 10 exceed the shoulder's 50 N·m");
+    assert_eq!(counts[0], (4, 0), "the paper's task 1: grasps 1, 2, 9 and 10 exceed the shoulder's 50 N·m");
+    assert!(counts[1].1 > 0, "task 1 at six times the speed: {:?}", counts[1]);
 }
 
 /// The paper's scene without its `[gripper]` table, written into `dir`.

@@ -51,12 +51,12 @@ fn label_suffix(grasp: usize, label: &str) -> String {
     }
 }
 
-/// Where the run's analytic torque first exceeds a joint's effort limit, in
-/// the words of `pareto`'s `torque_limit` rejection (`evaluate` keeps the run's
-/// status, so the tables mark it beside).
+/// Where the run first exceeds a joint's velocity limit, else its effort
+/// limit, in the words of `pareto`'s `velocity_limit` and `torque_limit`
+/// rejections (`evaluate` keeps the run's status, so the tables mark it beside).
 #[must_use]
 pub fn torque_mark(inputs: &Inputs, task: &crate::planning::Task, r: &crate::pipeline::RunResult) -> Option<String> {
-    crate::pipeline::feasibility::torque_excess(&inputs.setup, task, r).map(|x| x.describe())
+    crate::pipeline::feasibility::limit_excess(&inputs.setup, task, r).map(|x| x.describe())
 }
 
 /// The per-task tables printed to the terminal (and embedded in report.md).

@@ -248,25 +248,10 @@ pub fn check_run(
         (status, _) => return Some(Rejection::Path { status: status.clone() }),
     };
     let chain = &setup.chain;
-    let bodies = &chain.bodies;
-    let velocity = |v: &[f64]| chain.first_violation(LimitKind::Velocity, v);
     let phase = |k: usize| task.phase_name(tp.segment[k]).to_string();
     let descent = result.descent.as_ref();
-    // Velocities, then torques, then the table; each along the descent (empty gripper), then the task.
-    if let Some(d) = descent {
-        for k in 0..d.len() {
-            if let Some(i) = velocity(d.v(k)) {
-                return Some(vel(bodies, "descend", k, i, d.v(k)[i]));
-            }
-        }
-    }
-    for k in 0..tp.trajectory.len() {
-        let v = tp.trajectory.v(k);
-        if let Some(i) = velocity(v) {
-            return Some(vel(bodies, &phase(k), k, i, v[i]));
-        }
-    }
-    if let Some(r) = torque_excess(setup, task, result) {
+    // Velocities and torques, then the table; each along the descent (empty gripper), then the task.
+    if let Some(r) = limit_excess(setup, task, result) {
         return Some(r);
     }
     if let Some(d) = descent {
@@ -278,7 +263,11 @@ pub fn check_run(
             }
         }
     }
-    let width = grasp.closing_width(&setup.scene.object.size).unwrap_or(setup.scene.gripper.min_opening);
+    let width = match &geometry.object {
+        None => grasp.closing_width(&setup.scene.object.size),
+        Some(q) => closing_width_of(q, grasp, &setup.scene.object.solid),
+    };
+    let width = width.unwrap_or(setup.scene.gripper.min_opening);
     let closed = setup.scene.gripper.parts(width);
     for (k, x) in tp.base_from_grasp.iter().enumerate() {
         if let Some((part, depth)) = geometry.table_hit(&closed, x) {
@@ -286,6 +275,32 @@ pub fn check_run(
         }
     }
     None
+}
+
+/// The first joint velocity beyond its URDF limit along the descent, then
+/// the task; else [`torque_excess`]: `pareto`'s `velocity_limit` and
+/// `torque_limit` rejections, and the mark beside `evaluate`'s status (which
+/// keeps the run `ok`). `None` also for a run without a task path.
+#[must_use]
+pub fn limit_excess(setup: &Setup, task: &Task, result: &RunResult) -> Option<Rejection> {
+    let tp = result.task_path.as_ref()?;
+    let chain = &setup.chain;
+    let bodies = &chain.bodies;
+    let velocity = |v: &[f64]| chain.first_violation(LimitKind::Velocity, v);
+    if let Some(d) = result.descent.as_ref() {
+        for k in 0..d.len() {
+            if let Some(i) = velocity(d.v(k)) {
+                return Some(vel(bodies, "descend", k, i, d.v(k)[i]));
+            }
+        }
+    }
+    for k in 0..tp.trajectory.len() {
+        let v = tp.trajectory.v(k);
+        if let Some(i) = velocity(v) {
+            return Some(vel(bodies, task.phase_name(tp.segment[k]), k, i, v[i]));
+        }
+    }
+    torque_excess(setup, task, result)
 }
 
 /// The first waypoint where the analytic torque of a joint exceeds its URDF
