@@ -466,3 +466,29 @@ fn the_shipped_mug_and_bottle_are_grasped_and_simulated() {
         assert_eq!(sim.summary.status.label(), "ok", "{name} {}: {:?}", g.label, sim.summary.status);
     }
 }
+
+/// An STL file (ASCII, a triangle soup: every corner written once per
+/// triangle) reads as the same solid as the OBJ: vertices merged, volume and
+/// inertia equal, `scale` applied (a file in millimetres).
+#[test]
+fn an_stl_file_is_the_same_solid_as_the_obj() {
+    let dir = tempfile::tempdir().unwrap();
+    let (p, t) = prism(7, 30.0, 110.0);
+    let mut stl = String::from("solid prism\n");
+    for f in &t {
+        stl.push_str("facet normal 0 0 0\nouter loop\n");
+        for &i in f {
+            stl.push_str(&format!("vertex {:?} {:?} {:?}\n", p[i][0], p[i][1], p[i][2]));
+        }
+        stl.push_str("endloop\nendfacet\n");
+    }
+    stl.push_str("endsolid prism\n");
+    std::fs::write(dir.path().join("prism.stl"), stl).unwrap();
+    let from_stl = TriMesh::from_file(&dir.path().join("prism.stl"), 1e-3, 1000).unwrap();
+    assert_eq!(from_stl.vertices.len(), p.len(), "corners merged");
+    let metres: Vec<[f64; 3]> = p.iter().map(|v| v.map(|x| x * 1e-3)).collect();
+    let (a, b) = (volume_properties(&Solid::Mesh(from_stl)), volume_properties(&Solid::Mesh(mesh(&metres, &t))));
+    // STL stores single precision: 6e-8 relative.
+    assert!((a.volume - b.volume).abs() < 1e-6 * b.volume, "{} vs {}", a.volume, b.volume);
+    assert!(rel(&a.inertia_com(1.0), &b.inertia_com(1.0)) < 1e-6);
+}
