@@ -12,7 +12,7 @@
 //!   for a base that is not the URDF's root, the joints above it as
 //!   `child -> parent`, inverted), plus `world -> base`, `world -> object`,
 //!   `world -> table`: one tree rooted at `world`;
-//! - `/scene` (`foxglove.SceneUpdate`, 2 Hz): table and object cubes locked to
+//! - `/scene` (`foxglove.SceneUpdate`, 2 Hz): the table and the object (as its shape) locked to
 //!   their frames, planned and actual tool paths as line strips (decimated);
 //! - `/robot_geometry` (`foxglove.SceneUpdate`, 2 Hz): the URDF's visual boxes,
 //!   cylinders and spheres, one entity per link locked to its frame: the robot
