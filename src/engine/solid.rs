@@ -94,10 +94,10 @@ pub fn collider(solid: &Solid) -> ColliderBuilder {
         Solid::Sphere { radius } => ColliderBuilder::ball(*radius),
         Solid::Mesh(mesh) => {
             // The triangles themselves: exact where the object stands and where
-            // it is touched (a convex decomposition's voxels, 64 across by
-            // default, left the mug's base 1.5 mm uneven: it rocked and slid on
-            // the table before the grasp). Contacts of a triangle mesh with the
-            // convex table and pads are supported; with another mesh they are not needed.
+            // it is touched. With parry's default convex decomposition the
+            // shipped mug rocked and slid 5 mm on the table before the grasp
+            // and every run ended misplaced. Contacts of a triangle mesh with
+            // the convex table and pads are supported; with another mesh they are not needed.
             let v: Vec<_> = mesh.vertices.iter().map(|p| vec_to_glam(&p.coords)).collect();
             ColliderBuilder::trimesh(v.clone(), mesh.triangles.clone())
                 .unwrap_or_else(|_| ColliderBuilder::convex_decomposition(&v, &mesh.triangles))

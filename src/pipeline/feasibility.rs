@@ -139,7 +139,7 @@ impl Rejection {
 pub struct TableClearance {
     table: (BoxShape, Pose),
     open: [GripperPart; 3],
-    object: Option<crate::engine::solid::SolidQuery>,
+    object: Option<std::sync::Arc<crate::engine::solid::SolidQuery>>,
 }
 
 fn shape(part: &GripperPart) -> BoxShape {
@@ -147,16 +147,29 @@ fn shape(part: &GripperPart) -> BoxShape {
 }
 
 impl TableClearance {
-    /// The scene's table and gripper.
+    /// The scene's table and gripper, and the object's queries when it is not a box.
     #[must_use]
     pub fn new(setup: &Setup) -> TableClearance {
+        let o = &setup.scene.object;
+        let object = (!o.is_box()).then(|| std::sync::Arc::new(crate::engine::solid::SolidQuery::new(&o.solid)));
+        TableClearance::with_object(setup, object)
+    }
+
+    /// `setup`'s table and gripper with this clearance's object queries: for a
+    /// variant of the scene whose object has the same shape (a mesh's convex
+    /// decomposition is made once, not per variant).
+    #[must_use]
+    pub fn sharing_object(&self, setup: &Setup) -> TableClearance {
+        TableClearance::with_object(setup, self.object.clone())
+    }
+
+    fn with_object(setup: &Setup, object: Option<std::sync::Arc<crate::engine::solid::SolidQuery>>) -> TableClearance {
         let t = &setup.scene.table;
         let tpose = Pose::from_parts(nalgebra::Translation3::from(t.position), nalgebra::Rotation3::identity());
-        let o = &setup.scene.object;
         TableClearance {
             table: (BoxShape { half_extents: t.size / 2.0 }, tpose),
             open: setup.scene.gripper.parts(setup.scene.gripper.max_opening),
-            object: (!o.is_box()).then(|| crate::engine::solid::SolidQuery::new(&o.solid)),
+            object,
         }
     }
 

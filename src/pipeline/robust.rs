@@ -504,11 +504,13 @@ pub fn evaluate_units(
     if feasibility == Feasibility::Filter {
         base.scene.require_gripper(crate::pipeline::comparison::FILTER_NEEDS)?;
     }
+    // The variants move, weigh and time the object; its shape stays: one set of shape queries.
+    let nominal = crate::pipeline::feasibility::TableClearance::new(base);
     let worlds: Vec<_> = selected
         .iter()
         .map(|&u| {
             let (s, t) = base.varied(&units[u].variant(), tasks);
-            let g = crate::pipeline::feasibility::TableClearance::new(&s);
+            let g = nominal.sharing_object(&s);
             (s, t, g)
         })
         .collect();

@@ -268,8 +268,26 @@ impl GraspSpace {
         pregrasp_distance: f64,
         stop: fn() -> bool,
     ) -> Option<Vec<Grasp>> {
+        // On a box every line is one chord, centred on the box.
+        self.grid_until((*size, Vector3::zeros()), finger_width, pregrasp_distance, stop, |_, _| vec![(0.0, None)])
+    }
+
+    /// The face grid of `[grasp_space]` on the sides of a box of `bounds`
+    /// (extent, centre): per approached side, closing axis, flip and line,
+    /// the grasps `chords` gives along the line — each the grasp point's
+    /// offset along the closing axis from the line's point on the grid, and
+    /// the part `#k` it names (`None`: no suffix). `None` when `stop` says so.
+    fn grid_until(
+        &self,
+        bounds: (Vector3<f64>, Vector3<f64>),
+        finger_width: f64,
+        pregrasp_distance: f64,
+        stop: fn() -> bool,
+        chords: impl Fn(&Vector3<f64>, &Vector3<f64>) -> Vec<(f64, Option<usize>)>,
+    ) -> Option<Vec<Grasp>> {
+        let (extent, centre) = bounds;
         let digits = ((-self.spacing.log10()).ceil().max(0.0) as usize).clamp(3, 12);
-        let h = size / 2.0;
+        let h = extent / 2.0;
         let axis_name = ["x", "y", "z"];
         let mut out = Vec::new();
         for face in FACES.iter().filter(|f| self.approaches.iter().any(|a| a == *f)) {
@@ -290,17 +308,25 @@ impl GraspSpace {
                             return None;
                         }
                         let u = (k as f64 - (n - 1) as f64 / 2.0) * self.spacing;
-                        let mut p = Vector3::zeros();
-                        p[a] = sign * (h[a] - self.depth);
-                        p[s] = u;
-                        let label = format!(
-                            "{face} close-{}{} {}={u:+.digits$}",
-                            axis_name[c],
-                            if *flip > 0.0 { "+" } else { "-" },
-                            axis_name[s]
-                        );
-                        let pose = Pose::from_parts(Translation3::from(p), rot);
-                        out.push(Grasp::new(out.len() + 1, label, pose, pregrasp_distance));
+                        let mut p = centre;
+                        p[a] = centre[a] + sign * (h[a] - self.depth);
+                        p[s] = centre[s] + u;
+                        for (offset, part) in chords(&p, &y) {
+                            let mut q = p;
+                            q[c] += y[c] * offset;
+                            let mut label = format!(
+                                "{face} close-{}{} {}={:+.digits$}",
+                                axis_name[c],
+                                if *flip > 0.0 { "+" } else { "-" },
+                                axis_name[s],
+                                p[s]
+                            );
+                            if let Some(j) = part {
+                                label.push_str(&format!(" #{j}"));
+                            }
+                            let pose = Pose::from_parts(Translation3::from(q), rot);
+                            out.push(Grasp::new(out.len() + 1, label, pose, pregrasp_distance));
+                        }
                     }
                 }
             }
@@ -339,79 +365,31 @@ impl GraspSpace {
         pregrasp_distance: f64,
         stop: fn() -> bool,
     ) -> Option<Vec<Grasp>> {
-        let (extent, centre) = bounds;
-        let digits = ((-self.spacing.log10()).ceil().max(0.0) as usize).clamp(3, 12);
-        let h = extent / 2.0;
-        let reach = extent.norm() + 1.0;
+        let reach = bounds.0.norm() + 1.0;
         let cone = 1.0 / mu.hypot(1.0);
-        let axis_name = ["x", "y", "z"];
-        let mut out = Vec::new();
-        for face in FACES.iter().filter(|f| self.approaches.iter().any(|a| a == *f)) {
-            let (a, sign) = face_axis(face);
-            let others: Vec<usize> = (0..3).filter(|&k| k != a).collect();
-            for (c, s) in [(others[0], others[1]), (others[1], others[0])] {
-                let half_span = h[s] - finger_width / 2.0;
-                if half_span < 0.0 {
-                    continue;
+        self.grid_until(bounds, finger_width, pregrasp_distance, stop, |p, y| {
+            let chords = query.chords(p, y, reach);
+            // The pads close from outside: on the line's first entry and last
+            // exit (the whole object across); on a concave solid also on each
+            // part the line crosses (a mug's wall, its handle).
+            let outer = match (chords.first(), chords.last()) {
+                (Some(a), Some(b)) if chords.len() > 1 => {
+                    Some((a.enter, b.leave, a.normal_enter, b.normal_leave, None))
                 }
-                let n = (2.0 * half_span / self.spacing + 1e-9).floor() as usize + 1;
-                for flip in if self.both_flips { &[1.0, -1.0][..] } else { &[1.0][..] } {
-                    let z = -Vector3::ith(a, sign);
-                    let y = Vector3::ith(c, *flip);
-                    let rot = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[y.cross(&z), y, z]));
-                    for k in 0..n {
-                        if out.len() % 4096 == 0 && stop() {
-                            return None;
-                        }
-                        let u = (k as f64 - (n - 1) as f64 / 2.0) * self.spacing;
-                        let mut p = centre;
-                        p[a] = centre[a] + sign * (h[a] - self.depth);
-                        p[s] = centre[s] + u;
-                        p[c] = centre[c];
-                        let chords = query.chords(&p, &y, reach);
-                        // The pads close from outside: on the line's first entry and
-                        // last exit (the whole object across); on a concave solid
-                        // also on each part the line crosses (a mug's wall, its handle).
-                        let outer = match (chords.first(), chords.last()) {
-                            (Some(a), Some(b)) if chords.len() > 1 => Some(crate::engine::solid::Chord {
-                                enter: a.enter,
-                                leave: b.leave,
-                                normal_enter: a.normal_enter,
-                                normal_leave: b.normal_leave,
-                            }),
-                            _ => None,
-                        };
-                        let parts = chords.iter().enumerate().map(|(j, ch)| (Some(j + 1), ch));
-                        let all: Vec<(Option<usize>, &crate::engine::solid::Chord)> = outer
-                            .as_ref()
-                            .map(|o| (None, o))
-                            .into_iter()
-                            .chain(parts.map(|(j, ch)| (if chords.len() > 1 { j } else { None }, ch)))
-                            .collect();
-                        for (j, ch) in all {
-                            if -ch.normal_enter.dot(&y) < cone || ch.normal_leave.dot(&y) < cone {
-                                continue;
-                            }
-                            let mut q = p;
-                            q[c] += y[c] * (ch.enter + ch.leave) / 2.0;
-                            let mut label = format!(
-                                "{face} close-{}{} {}={:+.digits$}",
-                                axis_name[c],
-                                if *flip > 0.0 { "+" } else { "-" },
-                                axis_name[s],
-                                p[s]
-                            );
-                            if let Some(j) = j {
-                                label.push_str(&format!(" #{j}"));
-                            }
-                            let pose = Pose::from_parts(Translation3::from(q), rot);
-                            out.push(Grasp::new(out.len() + 1, label, pose, pregrasp_distance));
-                        }
-                    }
-                }
-            }
-        }
-        Some(out)
+                _ => None,
+            };
+            let many = chords.len() > 1;
+            let parts = chords
+                .iter()
+                .enumerate()
+                .map(|(j, c)| (c.enter, c.leave, c.normal_enter, c.normal_leave, many.then_some(j + 1)));
+            outer
+                .into_iter()
+                .chain(parts)
+                .filter(|(_, _, n0, n1, _)| -n0.dot(y) >= cone && n1.dot(y) >= cone)
+                .map(|(enter, leave, _, _, part)| ((enter + leave) / 2.0, part))
+                .collect()
+        })
     }
 }
 

@@ -239,7 +239,8 @@ pub struct Prepared<R> {
 impl<R: Clone> Prepared<R> {
     /// `request` with the inputs of its `runs` loaded (and the `extra` files' digests).
     pub fn load(request: &R, runs: &RunSet, extra: Vec<(String, String)>) -> StudyResult<Prepared<R>> {
-        let (inputs, digests) = runs.load(extra)?;
+        let inputs = runs.inputs()?;
+        let digests = input_digests(&inputs, &runs.selection()?, extra)?;
         Ok(Prepared { request: request.clone(), inputs, digests })
     }
 }
@@ -274,9 +275,8 @@ impl RunSet {
         Limits { allow_large: self.allow_large, ..Limits::default() }
     }
 
-    /// Load and check its inputs, and the digests of every file they came
-    /// from (with the `extra` files, name and text).
-    pub fn load(&self, extra: Vec<(String, String)>) -> StudyResult<(Inputs, Vec<(String, u64)>)> {
+    /// Load and check its inputs.
+    pub fn inputs(&self) -> StudyResult<Inputs> {
         let spec = InputSpec {
             scene: self.scene.clone(),
             tasks: self.tasks.clone(),
@@ -285,9 +285,7 @@ impl RunSet {
             grasp_model: self.grasp_model,
             limits: self.limits(),
         };
-        let inputs = Inputs::load(&spec)?;
-        let digests = input_digests(&inputs, &spec.grasps, extra)?;
-        Ok((inputs, digests))
+        Inputs::load(&spec)
     }
 }
 

@@ -96,7 +96,7 @@ impl Study for Robustness {
     /// Load and check everything a request names.
     fn prepare(request: &RobustRequest) -> StudyResult<Robustness> {
         let runs = &request.runs;
-        let (mut inputs, _) = runs.load(Vec::new())?;
+        let mut inputs = runs.inputs()?;
         let limits = runs.limits();
         inputs.setup.scene.ik.integrator = request.integrator.unwrap_or(Integrator::Taylor);
         if request.feasibility == Feasibility::Filter {
