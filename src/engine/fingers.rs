@@ -14,7 +14,8 @@
 //! exactly the pads' coefficient (`CoefficientCombineRule::Min` on the pads, the
 //! object's own coefficient raised to at least it); contacts are neither
 //! recycled nor clustered, so every step's manifolds and impulses are fresh; the
-//! contact spring's natural frequency and the solver iterations are the
+//! contact spring's natural frequency, the solver iterations and the Gauss-Seidel
+//! sweeps in each are the
 //! [`FingerSpec`]'s.
 
 use nalgebra::{Matrix3, Vector3};
@@ -48,6 +49,8 @@ pub struct FingerSpec {
     pub contact_frequency: f64,
     /// Solver iterations per step.
     pub solver_iterations: usize,
+    /// Gauss-Seidel sweeps inside each solver iteration (rapier's default 1).
+    pub pgs_iterations: usize,
 }
 
 /// What one pad does to the object at a step (base frame).
@@ -81,6 +84,7 @@ impl SimWorld {
         p.contact_recycling = false;
         p.contact_clustering = false;
         p.num_solver_iterations = spec.solver_iterations;
+        p.num_internal_pgs_iterations = spec.pgs_iterations;
         p.contact_softness.natural_frequency = spec.contact_frequency;
         let parent = self.arm[spec.body];
         for sign in [1.0, -1.0] {

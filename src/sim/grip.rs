@@ -52,6 +52,14 @@ pub struct FrictionSettings {
     /// 0.037 N·m RMS torque difference on s1 over the paper's held runs, against 0.020 at 2 and
     /// 0.018 at 4; 4 costs 1.8 times 2).
     pub solver_iterations: usize,
+    /// Gauss-Seidel sweeps inside each solver iteration with fingers; default 4
+    /// (rapier's default is 1). One sweep cannot balance the two pads against a
+    /// light wrist: on the xArm7 as published (last link 0.17 kg, fingers 0.05 kg,
+    /// 0.8 kg box, 30 N, μ = 0.5) the fingers and the box drifted together along
+    /// the closing axis at ~24 mm/s whatever the centring spring (200 to 20 000 N/m)
+    /// and every run dropped, margins up to 3.73; 2 sweeps give 12 of 12
+    /// comparable runs agreeing, 4 sweeps 12 of 12, with Baxter's unchanged.
+    pub pgs_iterations: usize,
     /// Closing speed of each finger before contact (m/s); default 0.05.
     pub close_speed: f64,
     /// Slip beyond which a run is `slipped`: translation (mm); default 5.
@@ -69,6 +77,7 @@ impl Default for FrictionSettings {
         FrictionSettings {
             contact_frequency: 300.0,
             solver_iterations: 2,
+            pgs_iterations: 4,
             close_speed: 0.05,
             slip_mm: 5.0,
             slip_deg: 3.0,
@@ -174,6 +183,7 @@ impl FrictionGrip {
             friction: g.friction.unwrap_or(0.0),
             contact_frequency: settings.contact_frequency,
             solver_iterations: settings.solver_iterations,
+            pgs_iterations: settings.pgs_iterations,
         };
         Ok(FrictionGrip {
             settings,
