@@ -376,6 +376,9 @@ pub struct SimulateArgs {
     /// Also write the per-step simulation log sim/<task>_gNN.csv.
     #[arg(long)]
     step_logs: bool,
+    /// A folder where the recording looks for the URDF's visual meshes (package://NAME/... as DIR/NAME/...); repeat for several; before the scene's [robot] mesh_path and the URDF's own folders.
+    #[arg(long, value_name = "DIR")]
+    mesh_path: Vec<PathBuf>,
     /// How the hand holds the object: fixed (welded where it is at the grasp) or friction (two fingers squeeze it; needs [gripper] force and friction). Default: the scene's [gripper] model.
     #[arg(long)]
     grasp_model: Option<crate::planning::GraspModel>,
@@ -400,6 +403,9 @@ pub struct SweepArgs {
     /// Also write the per-step simulation logs sim/<task>_gNN.csv (about 13 MB per run).
     #[arg(long)]
     step_logs: bool,
+    /// A folder where the recordings look for the URDF's visual meshes (package://NAME/... as DIR/NAME/...); repeat for several; before the scene's [robot] mesh_path and the URDF's own folders.
+    #[arg(long, value_name = "DIR")]
+    mesh_path: Vec<PathBuf>,
     /// How the hand holds the object: fixed (welded where it is at the grasp) or friction (two fingers squeeze it; needs [gripper] force and friction). Default: the scene's [gripper] model.
     #[arg(long)]
     grasp_model: Option<crate::planning::GraspModel>,
@@ -596,7 +602,7 @@ fn execute(cli: Cli) -> Result<(), Failure> {
                 grasp_model: a.grasp_model,
                 allow_large: a.large.allow_large,
             };
-            let outputs = SimOutputs { record: !a.no_record, step_logs: a.step_logs };
+            let outputs = SimOutputs { record: !a.no_record, step_logs: a.step_logs, mesh_path: a.mesh_path };
             commands::simulate(&SimulateRequest { runs, outputs }, &a.out)
         }
         Command::Robust(a) => {
@@ -619,7 +625,7 @@ fn execute(cli: Cli) -> Result<(), Failure> {
         }
         Command::Merge(a) => commands::merge(&a.shards, &a.out, a.quiet),
         Command::Sweep(a) => {
-            let outputs = SimOutputs { record: !a.no_record, step_logs: a.step_logs };
+            let outputs = SimOutputs { record: !a.no_record, step_logs: a.step_logs, mesh_path: a.mesh_path };
             let request = SweepRequest { runs: a.runs.runs(a.grasp_model), outputs };
             commands::sweep(&request, &a.out, a.quiet, a.shard, a.gates.source().as_ref())
         }

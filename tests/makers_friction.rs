@@ -10,7 +10,7 @@
 
 mod common;
 
-use common::{paper_tasks, repo, rewritten_scene};
+use common::{paper_tasks, repo, rewritten_scene, xarm7_scene};
 use postgrasp::pipeline::{evaluate_run, Setup};
 use postgrasp::planning::Scene;
 use postgrasp::sim::GripAgreement;
@@ -115,63 +115,10 @@ fn the_grip_margin_predicts_an_arm_whose_last_link_weighs_0_15_kg() {
     check("light wrist", &scene);
 }
 
-/// The xArm7 of example-robot-data, unedited: a 0.8 kg box, 30 N per finger,
-/// μ = 0.5, the TCP given as `tool_offset`, the fingers 0.05 kg each, no hand mass.
-const XARM7_SCENE: &str = r#"
-description = "xArm7 as published, a 0.8 kg box, friction grasp"
-[robot]
-urdf = "URDF"
-arm = "xarm7"
-base_frame = "link_base"
-tool_frame = "link_eef"
-tool_offset = { xyz = [0.0, 0.0, 0.172] }
-gravity = true
-start = { joint1 = 0.0, joint2 = 0.3, joint3 = 0.0, joint4 = 1.2, joint5 = 0.0, joint6 = 0.9, joint7 = 0.0 }
-[table]
-size = [0.6, 1.2, 0.05]
-position = [0.6, 0.0, -0.025]
-[object]
-size = [0.06, 0.3, 0.15]
-mass = 0.8
-position = [0.45, 0.0, 0.075]
-rpy = [0.0, 0.0, 0.0]
-[grasps]
-count = 7
-y_first = -0.12
-y_last = 0.12
-depth = 0.03
-rpy = [3.141592653589793, 0.0, 1.5707963267948966]
-pregrasp_height = 0.15
-[gripper]
-model = "friction"
-force = 30.0
-friction = 0.5
-max_opening = 0.085
-min_opening = 0.0
-finger = [0.02, 0.012, 0.05]
-finger_tip = 0.01
-palm = [0.06, 0.15, 0.06]
-palm_center = -0.07
-[ik]
-null_space_gain = 1.0
-max_iterations = 500
-restarts = 8
-[controller]
-kp = 400.0
-kd = 40.0
-[timing]
-approach = 3.0
-descend = 1.5
-hold = 0.3
-retreat = 1.5
-"#;
-
 #[test]
 fn the_grip_margin_predicts_the_xarm7_as_published() {
     let dir = tempfile::tempdir().unwrap();
-    let urdf = repo("tests/fixtures/reference/xarm_description/urdf/xarm7.urdf");
-    let scene = dir.path().join("xarm7.toml");
-    std::fs::write(&scene, XARM7_SCENE.replace("URDF", &urdf.display().to_string())).unwrap();
+    let scene = xarm7_scene(dir.path(), &repo("tests/fixtures/reference/xarm_description/urdf/xarm7.urdf"));
     let s = Setup::new(Scene::from_file(&scene).unwrap(), None).unwrap();
     let tool_body = &s.chain.bodies[s.tool_body];
     assert!((tool_body.inertia.mass - 0.17).abs() < 1e-12, "the last body weighs {} kg", tool_body.inertia.mass);

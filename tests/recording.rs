@@ -118,7 +118,8 @@ fn record_at(
     let run = simulate_run(&setup, &task, g, &opts).unwrap();
     let analytic = evaluate_run(&setup, &task, g).unwrap();
     let path = dir.join(name);
-    let inputs = RecordingInputs::of(&setup, &task, Some(&analytic));
+    let visuals = setup.visuals(&[], postgrasp::model::MAX_TRIANGLES);
+    let inputs = RecordingInputs::of(&setup, &task, Some(&analytic), &visuals);
     write_recording(&path, &inputs, &run).unwrap();
     (setup, task, run, analytic, path)
 }
@@ -210,7 +211,7 @@ fn round_trip(scene: &str, urdf: &str) {
     assert_eq!(counts["/tf"], n.div_ceil(10));
     assert_eq!(counts["/metrics"], analytic.waypoints.len());
     assert_eq!(counts["/robot_description"], 1);
-    assert_eq!(counts["/robot_geometry"], counts["/scene"]);
+    assert_eq!(counts["/robot_geometry"], n.div_ceil(1000), "the robot's shapes once a second");
     // The robot's primitives: as many boxes and cylinders as the URDF text has visuals of
     // each kind (counted here with roxmltree), each entity locked to a frame on /tf.
     let urdf_text = std::fs::read_to_string(repo(urdf)).unwrap();
@@ -224,8 +225,19 @@ fn round_trip(scene: &str, urdf: &str) {
     };
     let geometry = geometry.expect("a /robot_geometry message");
     let cubes: usize = geometry.entities.iter().map(|e| e.cubes.len()).sum();
-    let cylinders: usize = geometry.entities.iter().map(|e| e.cylinders.len()).sum();
-    assert_eq!((cubes, cylinders), (visual_kind("box"), visual_kind("cylinder")));
+    // Stand-ins (orange) only for arm links without visuals.
+    let orange = |c: &Option<foxglove::messages::Color>| c.as_ref().is_some_and(|c| c.r == 0.95 && c.g == 0.6);
+    let urdf_cylinders: usize =
+        geometry.entities.iter().map(|e| e.cylinders.iter().filter(|c| !orange(&c.color)).count()).sum();
+    assert_eq!((cubes, urdf_cylinders), (visual_kind("box"), visual_kind("cylinder")));
+    for link in setup.arm_links() {
+        let name = &setup.tree.links[link].name;
+        let e = geometry.entities.iter().find(|e| &e.frame_id == name);
+        assert!(
+            e.is_some_and(|e| e.cubes.len() + e.cylinders.len() + e.spheres.len() + e.triangles.len() > 0),
+            "arm link {name} not drawn"
+        );
+    }
     let tf = tf_first.as_ref().unwrap();
     for e in &geometry.entities {
         assert!(e.frame_locked, "{}", e.id);
@@ -457,7 +469,8 @@ fn a_full_disk_is_reported_as_such() {
     let dir = tempfile::tempdir().unwrap();
     let (setup, task, run, analytic, path) = record(dir.path(), "whole.mcap");
     let whole = std::fs::metadata(&path).unwrap().len();
-    let inputs = RecordingInputs::of(&setup, &task, Some(&analytic));
+    let visuals = setup.visuals(&[], postgrasp::model::MAX_TRIANGLES);
+    let inputs = RecordingInputs::of(&setup, &task, Some(&analytic), &visuals);
     for room in [0, 1000, whole / 2, whole - 1] {
         let sink = FullDisk { data: std::io::Cursor::new(Vec::new()), room };
         let err = postgrasp::record::write_recording_to(sink, &inputs, &run).err().expect("a full disk").to_string();
@@ -516,4 +529,93 @@ fn a_base_inside_the_tree_gives_one_tf_tree() {
     let tool = setup.chain.frame_id(&setup.scene.tool_frame).unwrap();
     let fk = postgrasp::kinematics::frame_placement(&setup.chain, &mut data, &run.log[0].q, tool);
     assert!((x.translation.vector - fk.translation.vector).norm() < 1e-9, "{x:?} against {fk:?}");
+}
+
+/// The triangles of a binary STL file with three distinct corners, counted
+/// from its bytes (80-byte header, a u32 count, 50 bytes per triangle), not by
+/// the loader postgrasp uses.
+fn stl_triangles(path: &std::path::Path) -> usize {
+    let b = std::fs::read(path).unwrap();
+    let n = u32::from_le_bytes(b[80..84].try_into().unwrap()) as usize;
+    assert_eq!(b.len(), 84 + 50 * n, "{} is a binary STL", path.display());
+    (0..n)
+        .filter(|k| {
+            let t = &b[84 + 50 * k + 12..84 + 50 * k + 48];
+            let (a, b, c) = (&t[0..12], &t[12..24], &t[24..36]);
+            a != b && b != c && a != c
+        })
+        .count()
+}
+
+/// The xArm7 as its maker ships it (visuals are STL meshes only, named
+/// `package://example-robot-data/...`): with its meshes beside the URDF, every
+/// arm link is drawn from its own mesh, triangle for triangle; with the URDF
+/// alone, every arm link gets a stand-in and the command warns once, naming
+/// the files; `--mesh-path` finds them again.
+#[test]
+fn a_mesh_only_urdf_is_drawn_from_its_meshes_or_stand_ins() {
+    let dir = tempfile::tempdir().unwrap();
+    let fixture = repo("tests/fixtures/reference/xarm_description");
+    let scene = common::xarm7_scene(dir.path(), &fixture.join("urdf").join("xarm7.urdf"));
+    let scene_text = std::fs::read_to_string(&scene).unwrap().replace("model = \"friction\"", "model = \"fixed\"");
+    std::fs::write(&scene, scene_text).unwrap();
+    let out = dir.path().join("with");
+    common::bin()
+        .args(["simulate", "--task", "tasks/task1.toml", "--grasp", "4", "--scene"])
+        .arg(&scene)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .stderr(predicates::prelude::PredicateBooleanExt::not(predicates::str::contains("not drawn")));
+    let bytes = std::fs::read(out.join("task1_g04.mcap")).unwrap();
+    let geometry = |bytes: &[u8]| {
+        let m = mcap::MessageStream::new(bytes)
+            .unwrap()
+            .map(Result::unwrap)
+            .find(|m| m.channel.topic == "/robot_geometry")
+            .unwrap();
+        foxglove::messages::SceneUpdate::decode(&m.data[..]).unwrap()
+    };
+    let g = geometry(&bytes);
+    for link in ["link_base", "link1", "link2", "link3", "link4", "link5", "link6", "link7"] {
+        let e = g.entities.iter().find(|e| e.frame_id == link).unwrap_or_else(|| panic!("{link} not drawn"));
+        assert_eq!(e.triangles.len(), 1, "{link}: one mesh");
+        let stl = fixture.join(format!("meshes/xarm7/visual/{link}.stl"));
+        assert_eq!(e.triangles[0].indices.len(), 3 * stl_triangles(&stl), "{link}: the STL's triangles");
+    }
+    // link_eef has no visual: a stand-in (the tool link of the chain).
+    assert!(g.entities.iter().any(|e| e.frame_id == "link_eef" && e.spheres.len() + e.cylinders.len() == 1));
+
+    // The URDF alone: stand-ins and one warning naming the files.
+    let alone = dir.path().join("alone");
+    std::fs::create_dir(&alone).unwrap();
+    std::fs::copy(fixture.join("urdf").join("xarm7.urdf"), alone.join("xarm7.urdf")).unwrap();
+    let scene2 = common::xarm7_scene(&alone, &alone.join("xarm7.urdf"));
+    let scene2_text = std::fs::read_to_string(&scene2).unwrap().replace("model = \"friction\"", "model = \"fixed\"");
+    std::fs::write(&scene2, scene2_text).unwrap();
+    let run = |extra: &[&std::path::Path], out: &std::path::Path| {
+        let mut c = common::bin();
+        c.args(["simulate", "--task", "tasks/task1.toml", "--grasp", "4", "--scene"])
+            .arg(&scene2)
+            .arg("--out")
+            .arg(out);
+        for e in extra {
+            c.arg("--mesh-path").arg(e);
+        }
+        let o = c.output().unwrap();
+        assert!(o.status.success());
+        (String::from_utf8(o.stderr).unwrap(), std::fs::read(out.join("task1_g04.mcap")).unwrap())
+    };
+    let (stderr, bytes) = run(&[], &alone.join("out"));
+    assert_eq!(stderr.matches("warning").count(), 1, "{stderr}");
+    assert!(stderr.contains("8 mesh file(s) not drawn") && stderr.contains("link_base.stl"), "{stderr}");
+    let g = geometry(&bytes);
+    for link in ["link_base", "link1", "link2", "link3", "link4", "link5", "link6", "link7", "link_eef"] {
+        let e = g.entities.iter().find(|e| e.frame_id == link).unwrap_or_else(|| panic!("{link} not drawn"));
+        assert!(e.triangles.is_empty() && e.cylinders.len() + e.spheres.len() >= 1, "{link}: a stand-in");
+    }
+    let (stderr, bytes) = run(&[&repo("tests/fixtures/reference")], &alone.join("out2"));
+    assert!(!stderr.contains("not drawn"), "{stderr}");
+    assert_eq!(geometry(&bytes).entities.iter().filter(|e| !e.triangles.is_empty()).count(), 8);
 }

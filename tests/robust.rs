@@ -408,13 +408,8 @@ fn the_paper_matched_scene_agrees_with_seven_claims() {
         (2, "tme", 2),
         (2, "tem", 1),
     ];
-    let inputs = postgrasp::pipeline::Inputs {
-        grasps: setup.scene.grasps.clone(),
-        grasp_set: "scene".into(),
-        setup,
-        tasks,
-        limits: Default::default(),
-    };
+    let grasps = setup.scene.grasps.clone();
+    let inputs = postgrasp::pipeline::Inputs::new(setup, tasks, grasps, "scene".into(), Default::default());
     let outcomes =
         postgrasp::pipeline::evaluate_all(&inputs, postgrasp::metrics::objective::Norm::Integral, &|_, _| Ok(()))
             .unwrap();
@@ -432,13 +427,13 @@ fn the_paper_matched_scene_agrees_with_seven_claims() {
         .count();
     assert_eq!(holds, 7);
     // The nominal scene (gravity on) agrees with two.
-    let nominal = postgrasp::pipeline::Inputs {
-        grasps: inputs.grasps.clone(),
-        grasp_set: "scene".into(),
-        setup: common::paper_setup(None),
-        tasks: common::paper_tasks(),
-        limits: Default::default(),
-    };
+    let nominal = postgrasp::pipeline::Inputs::new(
+        common::paper_setup(None),
+        common::paper_tasks(),
+        inputs.grasps.clone(),
+        "scene".into(),
+        Default::default(),
+    );
     let outcomes =
         postgrasp::pipeline::evaluate_all(&nominal, postgrasp::metrics::objective::Norm::Integral, &|_, _| Ok(()))
             .unwrap();

@@ -97,7 +97,9 @@ fn same_geometry(g: &Geometry, t: &urdf_rs::Geometry, what: &str, link: &str) {
             close(*radius, *r) && close(*length, *l)
         }
         (Geometry::Sphere { radius }, urdf_rs::Geometry::Sphere { radius: r }) => close(*radius, *r),
-        (Geometry::Mesh { filename }, urdf_rs::Geometry::Mesh { filename: f, .. }) => filename == f,
+        (Geometry::Mesh { filename, scale }, urdf_rs::Geometry::Mesh { filename: f, scale: s }) => {
+            filename == f && s.as_ref().map_or([1.0; 3], |v| v.0) == [scale.x, scale.y, scale.z]
+        }
         _ => false,
     };
     assert!(ok, "{what}: {link}: {g:?} vs {t:?}");

@@ -125,8 +125,10 @@ def simulate(
     grasp: Union[int, str],
     out: Optional[Union[str, PathLike[str]]] = None,
     grasp_model: Optional[str] = None,
+    mesh_path: Sequence[Union[str, PathLike[str]]] = (),
 ) -> Dict[str, Any]:
-    """One grasp in the rapier simulation: its summary; the MCAP recording written to `out` when given."""
+    """One grasp in the rapier simulation: its summary; the MCAP recording written to `out` when given
+    (`mesh_path`: folders where it looks for the URDF's visual meshes first, as `--mesh-path`)."""
 
 def dynamics(
     urdf: Union[str, PathLike[str]],

@@ -461,7 +461,7 @@ fn evaluate(
         let setup = Setup::new(rscene, gravity)?;
         rtask.check_start(&setup.scene.object.base_from_object, &setup.scene.source)?;
         let joints: Vec<String> = setup.chain.joint_names().into_iter().map(str::to_string).collect();
-        let inputs = Inputs { setup, tasks: vec![rtask], grasps, grasp_set, limits: Limits::default() };
+        let inputs = Inputs::new(setup, vec![rtask], grasps, grasp_set, Limits::default());
         let detail = if waypoints { Detail::Waypoints } else { Detail::Summary };
         let results = inputs
             .grasps
@@ -613,7 +613,7 @@ fn robust(
 /// simulation summary (`sim_summary.json`'s run) as a dict. The recording is
 /// written to `out` when given.
 #[pyfunction]
-#[pyo3(signature = (scene, task, grasp, out=None, grasp_model=None))]
+#[pyo3(signature = (scene, task, grasp, out=None, grasp_model=None, mesh_path=Vec::new()))]
 fn simulate(
     py: Python<'_>,
     scene: &Scene,
@@ -621,6 +621,7 @@ fn simulate(
     grasp: &Bound<'_, PyAny>,
     out: Option<PathBuf>,
     grasp_model: Option<String>,
+    mesh_path: Vec<PathBuf>,
 ) -> PyResult<Py<PyAny>> {
     let dir = tempfile::tempdir().map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     let selection: GraspSelection = if let Ok(n) = grasp.extract::<usize>() {
@@ -641,8 +642,8 @@ fn simulate(
         grasp_model,
         allow_large: false,
     };
-    let request =
-        study::SimulateRequest { runs, outputs: study::SimOutputs { record: out.is_some(), step_logs: false } };
+    let outputs = study::SimOutputs { record: out.is_some(), step_logs: false, mesh_path };
+    let request = study::SimulateRequest { runs, outputs };
     let done = run_detached(py, || study::run(&Simulation::prepare(&request)?, &target, None, &Console::new(true)))?;
     value_to_py(py, &done.map(|(summary, _)| summary))
 }

@@ -34,43 +34,7 @@ impl TriMesh {
     /// Read `path` (`.obj` or `.stl`), its coordinates times `scale`, and
     /// check that it bounds a solid. `max_triangles` bounds its size.
     pub fn from_file(path: &Path, scale: f64, max_triangles: usize) -> Result<TriMesh, Error> {
-        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-        let bytes = std::fs::read(path).map_err(|error| Error::Io { path: path.to_path_buf(), error })?;
-        let (positions, triangles): (Vec<[f64; 3]>, Vec<[usize; 3]>) = match ext.as_deref() {
-            Some("obj") => {
-                let opts = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
-                let (models, _) = tobj::load_obj_buf(&mut std::io::Cursor::new(&bytes), &opts, |_| {
-                    Err(tobj::LoadError::OpenFileFailed)
-                })
-                .map_err(|e| bad(path, format!("not a readable OBJ file: {e}")))?;
-                let mut positions = Vec::new();
-                let mut triangles = Vec::new();
-                for m in &models {
-                    let base = positions.len();
-                    positions.extend(m.mesh.positions.chunks_exact(3).map(|p| [p[0], p[1], p[2]]));
-                    triangles.extend(
-                        m.mesh
-                            .indices
-                            .chunks_exact(3)
-                            .map(|t| [base + t[0] as usize, base + t[1] as usize, base + t[2] as usize]),
-                    );
-                }
-                (positions, triangles)
-            }
-            Some("stl") => {
-                let mesh = stl_io::read_stl(&mut std::io::Cursor::new(&bytes))
-                    .map_err(|e| bad(path, format!("not a readable STL file: {e}")))?;
-                let positions = mesh.vertices.iter().map(|v| v.0.map(f64::from)).collect();
-                (positions, mesh.faces.iter().map(|f| f.vertices).collect())
-            }
-            _ => return Err(bad(path, "a mesh file is .obj or .stl".into())),
-        };
-        if triangles.len() > max_triangles {
-            return Err(bad(
-                path,
-                format!("{} triangles, more than {max_triangles} (--allow-large lifts the bound)", triangles.len()),
-            ));
-        }
+        let (positions, triangles) = read_soup(path, max_triangles)?;
         if !(scale.is_finite() && scale > 0.0) {
             return Err(Error::InvalidField {
                 path: path.display().to_string(),
@@ -79,6 +43,32 @@ impl TriMesh {
             });
         }
         TriMesh::from_parts(path, &positions, &triangles, scale)
+    }
+
+    /// Read `path` (`.obj` or `.stl`) as a surface to draw, its coordinates
+    /// times `scale` per axis: equal positions merged, degenerate triangles
+    /// dropped, no check that it bounds a solid (a robot's visual meshes
+    /// often do not).
+    pub fn surface_from_file(path: &Path, scale: Vector3<f64>, max_triangles: usize) -> Result<TriMesh, Error> {
+        let (positions, triangles) = read_soup(path, max_triangles)?;
+        if let Some((i, p)) = positions.iter().enumerate().find(|(_, p)| p.iter().any(|x| !x.is_finite())) {
+            return Err(bad(path, format!("vertex {} is not finite: {p:?}", i + 1)));
+        }
+        let (vertices, map) = merge(&positions, |p| [p[0] * scale.x, p[1] * scale.y, p[2] * scale.z]);
+        let mut tris = Vec::with_capacity(triangles.len());
+        for (k, t) in triangles.iter().enumerate() {
+            if let Some(&i) = t.iter().find(|&&i| i >= positions.len()) {
+                return Err(bad(path, format!("triangle {} names vertex {}, of {}", k + 1, i + 1, positions.len())));
+            }
+            let t = t.map(|i| map[i]);
+            if t[0] != t[1] && t[1] != t[2] && t[0] != t[2] {
+                tris.push(t);
+            }
+        }
+        if tris.is_empty() {
+            return Err(bad(path, "no triangles".into()));
+        }
+        Ok(TriMesh { vertices, triangles: tris })
     }
 
     /// A mesh from positions and triangles (indices into them), checked as
@@ -96,17 +86,7 @@ impl TriMesh {
             return Err(bad(path, format!("vertex {} is not finite: {p:?}", i + 1)));
         }
         // Merge equal positions (bit for bit after scaling).
-        let mut index: HashMap<[u64; 3], u32> = HashMap::new();
-        let mut vertices: Vec<Point3<f64>> = Vec::new();
-        let mut map = vec![0u32; positions.len()];
-        for (i, p) in positions.iter().enumerate() {
-            let q = p.map(|x| x * scale + 0.0);
-            let key = q.map(f64::to_bits);
-            map[i] = *index.entry(key).or_insert_with(|| {
-                vertices.push(Point3::from(q));
-                (vertices.len() - 1) as u32
-            });
-        }
+        let (vertices, map) = merge(positions, |p| p.map(|x| x * scale));
         let mut tris = Vec::with_capacity(triangles.len());
         for (k, t) in triangles.iter().enumerate() {
             if let Some(&i) = t.iter().find(|&&i| i >= positions.len()) {
@@ -199,4 +179,66 @@ impl TriMesh {
         }
         (lo, hi)
     }
+}
+
+/// Positions, and triangles as indices into them.
+type Soup = (Vec<[f64; 3]>, Vec<[usize; 3]>);
+
+/// The positions and triangles of `path` (`.obj` or `.stl`), as in the file;
+/// at most `max_triangles`.
+fn read_soup(path: &Path, max_triangles: usize) -> Result<Soup, Error> {
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let bytes = std::fs::read(path).map_err(|error| Error::Io { path: path.to_path_buf(), error })?;
+    let (positions, triangles): (Vec<[f64; 3]>, Vec<[usize; 3]>) = match ext.as_deref() {
+        Some("obj") => {
+            let opts = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
+            let (models, _) =
+                tobj::load_obj_buf(&mut std::io::Cursor::new(&bytes), &opts, |_| Err(tobj::LoadError::OpenFileFailed))
+                    .map_err(|e| bad(path, format!("not a readable OBJ file: {e}")))?;
+            let mut positions = Vec::new();
+            let mut triangles = Vec::new();
+            for m in &models {
+                let base = positions.len();
+                positions.extend(m.mesh.positions.chunks_exact(3).map(|p| [p[0], p[1], p[2]]));
+                triangles.extend(
+                    m.mesh
+                        .indices
+                        .chunks_exact(3)
+                        .map(|t| [base + t[0] as usize, base + t[1] as usize, base + t[2] as usize]),
+                );
+            }
+            (positions, triangles)
+        }
+        Some("stl") => {
+            let mesh = stl_io::read_stl(&mut std::io::Cursor::new(&bytes))
+                .map_err(|e| bad(path, format!("not a readable STL file: {e}")))?;
+            let positions = mesh.vertices.iter().map(|v| v.0.map(f64::from)).collect();
+            (positions, mesh.faces.iter().map(|f| f.vertices).collect())
+        }
+        _ => return Err(bad(path, "a mesh file is .obj or .stl".into())),
+    };
+    if triangles.len() > max_triangles {
+        return Err(bad(
+            path,
+            format!("{} triangles, more than {max_triangles} (--allow-large lifts the bound)", triangles.len()),
+        ));
+    }
+    Ok((positions, triangles))
+}
+
+/// Merge positions equal bit for bit after `f` (`+ 0.0` makes −0 and +0 one):
+/// the vertices, each once, and each position's vertex.
+fn merge(positions: &[[f64; 3]], f: impl Fn(&[f64; 3]) -> [f64; 3]) -> (Vec<Point3<f64>>, Vec<u32>) {
+    let mut index: HashMap<[u64; 3], u32> = HashMap::new();
+    let mut vertices: Vec<Point3<f64>> = Vec::new();
+    let mut map = vec![0u32; positions.len()];
+    for (i, p) in positions.iter().enumerate() {
+        let q = f(p).map(|x| x + 0.0);
+        let key = q.map(f64::to_bits);
+        map[i] = *index.entry(key).or_insert_with(|| {
+            vertices.push(Point3::from(q));
+            (vertices.len() - 1) as u32
+        });
+    }
+    (vertices, map)
 }

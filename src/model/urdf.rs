@@ -114,10 +114,12 @@ pub enum Geometry {
         /// Radius (m).
         radius: f64,
     },
-    /// A mesh file (never opened: kept for viewers).
+    /// A mesh file (read only for drawing: [`crate::model::RobotVisuals`]).
     Mesh {
         /// As written (`package://`, relative or absolute).
         filename: String,
+        /// The `scale` attribute per axis (1 1 1 when absent).
+        scale: Vector3<f64>,
     },
 }
 
@@ -716,6 +718,7 @@ fn shape(node: Node, rgba: Option<[f64; 4]>) -> std::result::Result<Shape, Strin
         "sphere" => Geometry::Sphere { radius: number(kind, "radius")? },
         "mesh" => Geometry::Mesh {
             filename: kind.attribute("filename").ok_or("<mesh> lacks the attribute filename")?.to_string(),
+            scale: Vector3::from(numbers::<3>(kind, "scale")?.unwrap_or([1.0; 3])),
         },
         other => return Err(format!("<geometry> holds <{other}>, not a box, cylinder, capsule, sphere or mesh")),
     };
@@ -724,7 +727,7 @@ fn shape(node: Node, rgba: Option<[f64; 4]>) -> std::result::Result<Shape, Strin
         Geometry::Box { size } => size.iter().all(|x| ok(*x)),
         Geometry::Cylinder { radius, length } => ok(*radius) && ok(*length),
         Geometry::Sphere { radius } => ok(*radius),
-        Geometry::Mesh { .. } => true,
+        Geometry::Mesh { scale, .. } => scale.iter().all(|x| x.is_finite() && *x != 0.0 && x.abs() <= MAX_LENGTH),
     };
     if !dims_ok {
         return Err(format!("geometry has a negative or non-finite size: {geometry:?}"));

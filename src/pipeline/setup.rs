@@ -1,7 +1,7 @@
 //! The loaded robot and scene every run shares ([`Setup`]), and the inputs of
 //! a sweep ([`Inputs`]: setup, tasks, grasps), validated before anything runs.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use nalgebra::{Rotation3, Vector3};
 
@@ -197,9 +197,32 @@ pub struct Inputs {
     pub grasp_set: String,
     /// The bounds the inputs were checked against.
     pub limits: Limits,
+    /// What recordings draw of the robot, read at the first [`Inputs::visuals`].
+    visuals: std::sync::OnceLock<crate::model::RobotVisuals>,
 }
 
 impl Inputs {
+    /// Inputs already loaded and checked.
+    #[must_use]
+    pub fn new(setup: Setup, tasks: Vec<Task>, grasps: Vec<Grasp>, grasp_set: String, limits: Limits) -> Inputs {
+        Inputs { setup, tasks, grasps, grasp_set, limits, visuals: std::sync::OnceLock::new() }
+    }
+
+    /// What recordings draw of the robot: the URDF's visuals with their meshes
+    /// looked for in `mesh_dirs` (`--mesh-path`), then the scene's
+    /// `[robot] mesh_path`, then beside the URDF ([`crate::model::RobotVisuals`]).
+    /// Read at the first call; a warning names the meshes not drawn, once.
+    pub fn visuals(&self, mesh_dirs: &[PathBuf]) -> &crate::model::RobotVisuals {
+        self.visuals.get_or_init(|| {
+            let max = if self.limits.allow_large { usize::MAX } else { crate::model::MAX_TRIANGLES };
+            let v = self.setup.visuals(mesh_dirs, max);
+            if let Some(w) = v.warning() {
+                eprintln!("postgrasp: warning: {}: {w}", self.setup.urdf_digest.0);
+            }
+            v
+        })
+    }
+
     /// Load and validate everything `spec` names: the scene, its robot, the
     /// tasks (names must differ: they name the output files) and the grasps.
     pub fn load(spec: &InputSpec) -> crate::error::StudyResult<Inputs> {
@@ -226,7 +249,7 @@ impl Inputs {
         }
         check_waypoints(&setup.scene, &tasks, &spec.limits)?;
         let (grasps, grasp_set) = resolve_grasps(&setup.scene, &spec.grasps, &spec.limits)?;
-        Ok(Inputs { setup, tasks, grasps, grasp_set, limits: spec.limits })
+        Ok(Inputs::new(setup, tasks, grasps, grasp_set, spec.limits))
     }
 
     /// Check the control steps a simulated run of each task implies at time step `dt`.
@@ -365,6 +388,36 @@ pub fn resolve_grasps(
 }
 
 impl Setup {
+    /// The URDF links from the chain's base to the tool frame's link (indices
+    /// into `tree.links`): the links a recording draws even without visuals.
+    #[must_use]
+    pub fn arm_links(&self) -> Vec<usize> {
+        let base = self.tree.link_id(&self.chain.base_link);
+        let mut out = Vec::new();
+        let mut link = self.tree.link_id(&self.scene.tool_frame);
+        while let Some(l) = link {
+            out.push(l);
+            if Some(l) == base || out.len() > self.tree.links.len() {
+                break;
+            }
+            link = self.tree.parent_joint(l).map(|j| self.tree.joints[j].parent);
+        }
+        out.reverse();
+        out
+    }
+
+    /// What recordings draw of the robot: the URDF's visuals with their meshes
+    /// (at most `max_triangles` each) looked for in `mesh_dirs`, then the
+    /// scene's `[robot] mesh_path`, then beside the URDF ([`crate::model::RobotVisuals`]).
+    #[must_use]
+    pub fn visuals(&self, mesh_dirs: &[PathBuf], max_triangles: usize) -> crate::model::RobotVisuals {
+        let mut dirs = mesh_dirs.to_vec();
+        dirs.extend(self.scene.mesh_dirs());
+        let urdf = self.scene.urdf_path();
+        let urdf_dir = urdf.as_ref().and_then(|p| p.parent()).map(Path::to_path_buf);
+        crate::model::RobotVisuals::load(&self.tree, urdf_dir.as_deref(), &dirs, &self.arm_links(), max_triangles)
+    }
+
     /// This setup and `tasks` changed by `variant` (clones). Start offsets are clamped into the joint limits.
     #[must_use]
     pub fn varied(&self, variant: &Variant, tasks: &[Task]) -> (Setup, Vec<Task>) {

@@ -121,6 +121,8 @@ struct RobotFile {
     base_frame: Option<String>,
     tool_frame: Option<String>,
     tool_offset: Option<OffsetFile>,
+    #[serde(default)]
+    mesh_path: Vec<String>,
     #[serde(default = "yes")]
     gravity: bool,
     start: toml::Table,
@@ -290,6 +292,9 @@ pub struct Scene {
     /// The tool (grasp) frame in `tool_frame` (`[robot] tool_offset`; `None`:
     /// the tool frame is `tool_frame` itself).
     pub tool_offset: Option<Pose>,
+    /// `[robot] mesh_path`: folders where the recordings look for the URDF's
+    /// visual meshes, as written (relative to the scene's directory).
+    pub mesh_path: Vec<String>,
     /// Gravity on.
     pub gravity: bool,
     /// Start joint angles by joint name, as written.
@@ -364,6 +369,7 @@ impl Scene {
             base_frame: f.robot.base_frame,
             tool_frame: robot.tool_frame,
             tool_offset: robot.tool_offset,
+            mesh_path: f.robot.mesh_path,
             gravity: f.robot.gravity,
             start: robot.start,
             table,
@@ -439,6 +445,12 @@ impl Scene {
     #[must_use]
     pub fn urdf_path(&self) -> Option<PathBuf> {
         self.dir.as_ref().map(|d| d.join(&self.urdf))
+    }
+
+    /// `[robot] mesh_path` resolved against the scene's directory.
+    #[must_use]
+    pub fn mesh_dirs(&self) -> Vec<PathBuf> {
+        self.mesh_path.iter().map(|m| self.dir.as_ref().map_or_else(|| PathBuf::from(m), |d| d.join(m))).collect()
     }
 }
 

@@ -14,10 +14,12 @@
 //!   `world -> table`: one tree rooted at `world`;
 //! - `/scene` (`foxglove.SceneUpdate`, 2 Hz): the table and the object (as its shape) locked to
 //!   their frames, planned and actual tool paths as line strips (decimated);
-//! - `/robot_geometry` (`foxglove.SceneUpdate`, 2 Hz): the URDF's visual boxes,
-//!   cylinders and spheres, one entity per link locked to its frame: the robot
-//!   for viewers whose 3D panel cannot load a URDF from a topic (Foxglove
-//!   Studio before URDF layers, e.g. 1.48); hidden in the committed layout;
+//! - `/robot_geometry` (`foxglove.SceneUpdate`, 1 Hz): the URDF's
+//!   visual boxes, cylinders, spheres and meshes (found and read as
+//!   [`crate::model::RobotVisuals`] says, embedded as triangle lists), a stand-in
+//!   where a mesh is missing, one entity per link locked to its frame: the
+//!   robot for viewers that cannot load a URDF's meshes from a topic; hidden
+//!   in the committed layout;
 //! - `/joint_states` (`foxglove.JointStates`, 200 Hz): position, velocity, effort = applied τ;
 //! - `/joint_torques` (200 Hz): `applied`, `analytic`, `difference`, one array entry per joint;
 //! - `/tracking_error` (200 Hz): per-joint `q − q_ref` and its largest magnitude;
@@ -47,7 +49,6 @@ use foxglove::messages::{
 use foxglove::{Context, McapWriteOptions, PartialMetadata, Schema};
 
 use crate::model::chain::joint_motion;
-use crate::model::urdf::Geometry;
 use crate::model::{quaternion_w_positive, Chain, RobotTree, TreeStep};
 use crate::pipeline::RunResult;
 use crate::planning::Task;
@@ -147,6 +148,8 @@ pub struct RecordingInputs<'a> {
     /// `[robot] tool_offset`: the URDF frame the tool frame is fixed to, and
     /// the offset (a `/tf` child named `crate::pipeline::setup::TOOL_OFFSET_FRAME`).
     pub tool_offset: Option<(&'a str, Pose)>,
+    /// What `/robot_geometry` draws of the robot.
+    pub visuals: &'a crate::model::RobotVisuals,
 }
 
 impl<'a> RecordingInputs<'a> {
@@ -154,7 +157,12 @@ impl<'a> RecordingInputs<'a> {
     /// `analytic` run: everything taken from the setup, the task starting after
     /// the approach, descent and hold.
     #[must_use]
-    pub fn of(setup: &'a crate::pipeline::Setup, task: &'a Task, analytic: Option<&'a RunResult>) -> Self {
+    pub fn of(
+        setup: &'a crate::pipeline::Setup,
+        task: &'a Task,
+        analytic: Option<&'a RunResult>,
+        visuals: &'a crate::model::RobotVisuals,
+    ) -> Self {
         let s = &setup.scene;
         RecordingInputs {
             tree: &setup.tree,
@@ -169,6 +177,7 @@ impl<'a> RecordingInputs<'a> {
             task_start: s.timing.task_start(),
             pads: PadGeometry::of(&s.gripper),
             tool_offset: s.tool_offset.map(|o| (s.tool_frame.as_str(), o)),
+            visuals,
         }
     }
 }
@@ -227,31 +236,24 @@ fn line(points: &[nalgebra::Vector3<f64>], colour: Color) -> LinePrimitive {
     }
 }
 
-/// One entity per link with visuals: its boxes, cylinders and spheres in the link frame (meshes are skipped).
-fn robot_geometry(tree: &RobotTree, t: f64) -> Vec<SceneEntity> {
-    let grey = [0.69, 0.69, 0.72, 1.0];
-    tree.links
+/// One entity per link drawn ([`crate::model::RobotVisuals`]: the URDF's
+/// visuals, meshes as triangle lists, stand-ins where meshes are missing),
+/// locked to the link's frame.
+fn robot_geometry(visuals: &crate::model::RobotVisuals, t: f64) -> Vec<SceneEntity> {
+    visuals
+        .links
         .iter()
-        .filter(|l| !l.visuals.is_empty())
         .map(|l| {
             let mut e = SceneEntity {
                 timestamp: Some(ts(t)),
-                frame_id: l.name.clone(),
-                id: format!("robot/{}", l.name),
+                frame_id: l.link.clone(),
+                id: format!("robot/{}", l.link),
                 frame_locked: true,
                 ..SceneEntity::default()
             };
-            for v in &l.visuals {
-                let [r, g, b, a] = v.rgba.unwrap_or(grey);
-                let solid = match &v.geometry {
-                    Geometry::Box { size } => crate::model::Solid::Box { size: *size },
-                    Geometry::Cylinder { radius, length } => {
-                        crate::model::Solid::Cylinder { radius: *radius, length: *length }
-                    }
-                    Geometry::Sphere { radius } => crate::model::Solid::Sphere { radius: *radius },
-                    Geometry::Mesh { .. } => continue,
-                };
-                add_solid(&mut e, &solid, &v.origin, Color { r, g, b, a });
+            for p in &l.parts {
+                let [r, g, b, a] = p.rgba;
+                add_solid(&mut e, &p.solid, &p.pose, Color { r, g, b, a });
             }
             e
         })
@@ -330,6 +332,11 @@ const CONTACT_RATE_HZ: f64 = 20.0;
 /// Length of a contact arrow per newton (m/N).
 const CONTACT_ARROW_SCALE: f64 = 0.005;
 const SCENE_RATE_HZ: f64 = 2.0;
+/// `/robot_geometry`'s rate: its meshes make it the largest message (the xArm7's
+/// eight STL meshes: 0.2 MB of a recording each time, compressed), and a
+/// viewer that seeks clears what it drew (Foxglove Studio 1.48 redrew nothing
+/// sent once at the start), so about once a second.
+const GEOMETRY_RATE_HZ: f64 = 1.0;
 
 type Res = Result<(), Box<dyn std::error::Error>>;
 
@@ -491,6 +498,7 @@ struct Rates {
     tf: usize,
     path: usize,
     scene: usize,
+    geometry: usize,
     contacts: usize,
 }
 
@@ -501,6 +509,7 @@ fn write_steps(ch: &Channels, inputs: &RecordingInputs, run: &SimResult) {
         tf: decimation(dt, TF_RATE_HZ),
         path: decimation(dt, PATH_RATE_HZ),
         scene: decimation(dt, SCENE_RATE_HZ),
+        geometry: decimation(dt, GEOMETRY_RATE_HZ),
         contacts: decimation(dt, CONTACT_RATE_HZ),
     };
     let chain = inputs.chain;
@@ -555,6 +564,10 @@ fn write_steps(ch: &Channels, inputs: &RecordingInputs, run: &SimResult) {
         }
         if k % rates.scene == 0 || k + 1 == run.log.len() {
             log_scene(ch, inputs, t, &planned, &actual);
+        }
+        if k % rates.geometry == 0 {
+            let entities = robot_geometry(inputs.visuals, t);
+            ch.geometry.log_with_time(&SceneUpdate { deletions: vec![], entities }, ns(t));
         }
         if let (Some(g), Some(f)) = (&step.grip, tool) {
             if k % rates.joints == 0 {
@@ -725,5 +738,4 @@ fn log_scene(
     paths.lines.push(line(planned, Color { r: 0.1, g: 0.8, b: 0.1, a: 1.0 }));
     paths.lines.push(line(actual, Color { r: 0.9, g: 0.2, b: 0.2, a: 1.0 }));
     ch.scene.log_with_time(&SceneUpdate { deletions: vec![], entities: vec![table, object, paths] }, ns(t));
-    ch.geometry.log_with_time(&SceneUpdate { deletions: vec![], entities: robot_geometry(inputs.tree, t) }, ns(t));
 }

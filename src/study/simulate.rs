@@ -25,17 +25,20 @@ pub struct SimulateRequest {
 }
 
 /// What to write for each simulated run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct SimOutputs {
     /// The MCAP recording (`<stem>.mcap`).
     pub record: bool,
     /// The per-step CSV (`sim/<stem>.csv`).
     pub step_logs: bool,
+    /// Folders where the recordings look for the URDF's visual meshes first (`--mesh-path`).
+    #[serde(default)]
+    pub mesh_path: Vec<std::path::PathBuf>,
 }
 
 impl SimOutputs {
     /// The output folders they need.
-    pub(crate) fn folders(self) -> Vec<&'static str> {
+    pub(crate) fn folders(&self) -> Vec<&'static str> {
         if self.step_logs {
             vec!["sim"]
         } else {
@@ -103,7 +106,7 @@ impl Study for Simulation {
     fn evaluate(&self, _: &[usize], out: &Path, _: &(dyn Fn() + Sync)) -> StudyResult<Vec<(RunResult, Simulated)>> {
         let (task, grasp) = (&self.base.inputs.tasks[0], &self.base.inputs.grasps[0]);
         let analytic = evaluate_run(&self.base.inputs.setup, task, grasp)?;
-        let simulated = simulate_all(&self.base.inputs, &[0], &[&analytic], out, self.base.request.outputs, &|| {})?;
+        let simulated = simulate_all(&self.base.inputs, &[0], &[&analytic], out, &self.base.request.outputs, &|| {})?;
         Ok(simulated.into_iter().map(|s| (analytic.clone(), s)).collect())
     }
     fn finish(&self, results: Vec<(RunResult, Simulated)>, out: &Path, console: &Console) -> StudyResult<Self::Output> {
@@ -138,10 +141,11 @@ pub(crate) fn simulate_all(
     selected: &[usize],
     analytic: &[&RunResult],
     out: &Path,
-    outputs: SimOutputs,
+    outputs: &SimOutputs,
     progress: &(dyn Fn() + Sync),
 ) -> StudyResult<Vec<Simulated>> {
     let joints = inputs.setup.chain.joint_names();
+    let visuals = if outputs.record { Some(inputs.visuals(&outputs.mesh_path)) } else { None };
     let setup = &inputs.setup;
     let pairs = inputs.pairs();
     selected
@@ -156,8 +160,8 @@ pub(crate) fn simulate_all(
                 if outputs.step_logs {
                     write_atomic(&out.join("sim").join(format!("{stem}.csv")), |w| csv::sim_steps(w, &joints, &r))?;
                 }
-                if outputs.record {
-                    let rec = RecordingInputs::of(setup, task, Some(analytic[i]));
+                if let Some(visuals) = visuals {
+                    let rec = RecordingInputs::of(setup, task, Some(analytic[i]), visuals);
                     write_recording(&out.join(format!("{stem}.mcap")), &rec, &r)?;
                 }
             }

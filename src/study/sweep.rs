@@ -113,7 +113,7 @@ impl Study for Sweep {
             Ok(())
         })?;
         let analytic: Vec<&RunResult> = runs.iter().collect();
-        let simulated = simulate_all(inputs, selected, &analytic, out, self.base.request.outputs, progress)?;
+        let simulated = simulate_all(inputs, selected, &analytic, out, &self.base.request.outputs, progress)?;
         Ok(runs
             .into_iter()
             .zip(simulated)

@@ -224,3 +224,15 @@ pub fn rewritten_scene(
     std::fs::write(&out, edit(text.join("\n") + "\n")).unwrap();
     out
 }
+
+/// `tests/fixtures/xarm7.toml` (the xArm7 of example-robot-data, unedited: a
+/// 0.8 kg box, 30 N per finger, μ = 0.5, the TCP given as `tool_offset`, the
+/// fingers 0.05 kg each, no hand mass) with its URDF at `urdf`, written into `dir`.
+pub fn xarm7_scene(dir: &std::path::Path, urdf: &std::path::Path) -> PathBuf {
+    let text = std::fs::read_to_string(repo("tests/fixtures/xarm7.toml")).unwrap();
+    let from = "urdf = \"reference/xarm_description/urdf/xarm7.urdf\"";
+    assert!(text.contains(from));
+    let path = dir.join("xarm7.toml");
+    std::fs::write(&path, text.replace(from, &format!("urdf = {:?}", urdf.display().to_string()))).unwrap();
+    path
+}
