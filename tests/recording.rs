@@ -619,3 +619,92 @@ fn a_mesh_only_urdf_is_drawn_from_its_meshes_or_stand_ins() {
     assert!(!stderr.contains("not drawn"), "{stderr}");
     assert_eq!(geometry(&bytes).entities.iter().filter(|e| !e.triangles.is_empty()).count(), 8);
 }
+
+/// A COLLADA visual (the kind the makers' Panda and UR5 ship: unit 1 m, Z up,
+/// top-level nodes with a matrix each) is read in metres with its node
+/// transform applied: one triangle in a node moved by (0.1, 0, 0) m; the same
+/// authored in centimetres (`<unit meter="0.01">`) without the move.
+/// (mesh-loader 0.1.13 applies a non-metre unit to the vertices but not to a
+/// node's translation, so that case is not tested; the makers' files have none.)
+#[test]
+fn a_collada_visual_is_read_in_metres_with_its_node_transform() {
+    let dae = r##"<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="centimeter" meter="0.01"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries>
+    <geometry id="tri" name="tri"><mesh>
+      <source id="tri-pos"><float_array id="tri-pos-array" count="9">0 0 0 2 0 0 0 3 0</float_array>
+        <technique_common><accessor source="#tri-pos-array" count="3" stride="3">
+          <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+        </accessor></technique_common></source>
+      <vertices id="tri-vtx"><input semantic="POSITION" source="#tri-pos"/></vertices>
+      <triangles count="1"><input semantic="VERTEX" source="#tri-vtx" offset="0"/><p>0 1 2</p></triangles>
+    </mesh></geometry>
+  </library_geometries>
+  <library_visual_scenes><visual_scene id="scene">
+    <node id="n"><matrix>1 0 0 10 0 1 0 0 0 0 1 0 0 0 0 1</matrix><instance_geometry url="#tri"/></node>
+  </visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#scene"/></scene>
+</COLLADA>"##;
+    let dir = tempfile::tempdir().unwrap();
+    let metres = dae
+        .replace("<unit name=\"centimeter\" meter=\"0.01\"/>", "<unit name=\"meter\" meter=\"1\"/>")
+        .replace("0 0 0 2 0 0 0 3 0", "0 0 0 0.02 0 0 0 0.03 0")
+        .replace("1 0 0 10 0 1 0 0", "1 0 0 0.1 0 1 0 0");
+    let centimetres = dae.replace("1 0 0 10 0 1 0 0", "1 0 0 0 0 1 0 0");
+    for (text, want) in [
+        (metres, [[0.1, 0.0, 0.0], [0.1, 0.03, 0.0], [0.12, 0.0, 0.0]]),
+        (centimetres, [[0.0, 0.0, 0.0], [0.0, 0.03, 0.0], [0.02, 0.0, 0.0]]),
+    ] {
+        let path = dir.path().join("tri.dae");
+        std::fs::write(&path, text).unwrap();
+        let m = postgrasp::model::TriMesh::surface_from_file(&path, nalgebra::Vector3::repeat(1.0), 10).unwrap();
+        assert_eq!(m.triangles.len(), 1);
+        let mut got: Vec<[f64; 3]> = m.vertices.iter().map(|v| [v.x, v.y, v.z]).collect();
+        got.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        for (g, w) in got.iter().zip(&want) {
+            assert!(g.iter().zip(w).all(|(a, b)| (a - b).abs() < 1e-6), "{got:?} against {want:?}");
+        }
+    }
+}
+
+/// A finely tessellated sphere simplified for drawing keeps at most the
+/// triangles asked for, no fewer than a quarter of them, and its vertices
+/// within 5 % of the radius of the sphere it approximates.
+#[test]
+fn a_heavy_visual_mesh_is_simplified_close_to_its_surface() {
+    let (r, n_lat, n_lon) = (0.1, 120usize, 240usize);
+    let mut text = String::new();
+    for i in 0..=n_lat {
+        let th = std::f64::consts::PI * i as f64 / n_lat as f64;
+        for j in 0..n_lon {
+            let ph = 2.0 * std::f64::consts::PI * j as f64 / n_lon as f64;
+            text += &format!("v {} {} {}\n", r * th.sin() * ph.cos(), r * th.sin() * ph.sin(), r * th.cos());
+        }
+    }
+    let id = |i: usize, j: usize| i * n_lon + (j % n_lon) + 1;
+    for i in 0..n_lat {
+        for j in 0..n_lon {
+            text += &format!(
+                "f {} {} {}\nf {} {} {}\n",
+                id(i, j),
+                id(i + 1, j),
+                id(i + 1, j + 1),
+                id(i, j),
+                id(i + 1, j + 1),
+                id(i, j + 1)
+            );
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("sphere.obj");
+    std::fs::write(&path, text).unwrap();
+    let full = postgrasp::model::TriMesh::surface_from_file(&path, nalgebra::Vector3::repeat(1.0), 1_000_000).unwrap();
+    assert!(full.triangles.len() > 50_000, "{}", full.triangles.len());
+    let s = full.simplified(4000);
+    assert!((1000..=4000).contains(&s.triangles.len()), "{} triangles", s.triangles.len());
+    for v in &s.vertices {
+        assert!((v.coords.norm() - r).abs() < 0.05 * r, "a vertex {} m from the centre", v.coords.norm());
+    }
+    assert_eq!(full.simplified(full.triangles.len()), full, "a mesh within the bound is unchanged");
+}

@@ -112,7 +112,9 @@ fn makers_urdfs_load_as_published() {
     }
     // Mesh geometry kept by name, never opened (the files are not here).
     let link0 = &panda.links[panda.link_id("panda_link0").unwrap()];
-    assert!(matches!(&link0.visuals[0].geometry, Geometry::Mesh { filename, .. } if filename.starts_with("package://")));
+    assert!(
+        matches!(&link0.visuals[0].geometry, Geometry::Mesh { filename, .. } if filename.starts_with("package://"))
+    );
     // The fingers: prismatic, the second mimicking the first; off the arm's path they are locked at 0.
     let f2 = &panda.joints[panda.joint_id("panda_finger_joint2").unwrap()];
     assert_eq!(f2.kind, JointKind::Prismatic);

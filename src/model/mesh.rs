@@ -1,4 +1,5 @@
-//! Triangle meshes from OBJ (tobj) and STL (stl_io) files, and the check that
+//! Triangle meshes from OBJ (tobj), STL (stl_io) and COLLADA (mesh-loader)
+//! files, and the check that
 //! one bounds a solid: finite vertices, no degenerate triangle, every edge
 //! shared by exactly two triangles that run it in opposite directions (closed
 //! and consistently oriented), and a positive enclosed volume (normals out).
@@ -45,7 +46,7 @@ impl TriMesh {
         TriMesh::from_parts(path, &positions, &triangles, scale)
     }
 
-    /// Read `path` (`.obj` or `.stl`) as a surface to draw, its coordinates
+    /// Read `path` (`.obj`, `.stl` or `.dae`) as a surface to draw, its coordinates
     /// times `scale` per axis: equal positions merged, degenerate triangles
     /// dropped, no check that it bounds a solid (a robot's visual meshes
     /// often do not).
@@ -179,12 +180,77 @@ impl TriMesh {
         }
         (lo, hi)
     }
+
+    /// This surface with at most `max_triangles` triangles, for drawing: its
+    /// vertices merged into the cells of a grid (each cell's vertices become
+    /// their mean), triangles that collapse or repeat dropped. The cell is the
+    /// smallest found by bisection (40 halvings at most) that meets the bound;
+    /// `self` unchanged when it already does.
+    #[must_use]
+    pub fn simplified(&self, max_triangles: usize) -> TriMesh {
+        if self.triangles.len() <= max_triangles {
+            return self.clone();
+        }
+        let (lo, hi) = self.bounds();
+        let size = (hi - lo).norm().max(f64::MIN_POSITIVE);
+        let (mut fine, mut coarse) = (0.0, size);
+        let mut best = self.clustered(coarse, &lo);
+        for _ in 0..40 {
+            let cell = 0.5 * (fine + coarse);
+            let m = self.clustered(cell, &lo);
+            if m.triangles.len() <= max_triangles {
+                coarse = cell;
+                best = m;
+            } else {
+                fine = cell;
+            }
+            if coarse - fine < 1e-3 * coarse {
+                break;
+            }
+        }
+        best
+    }
+
+    /// The vertices merged into the cells of a grid of edge `cell` from `origin`.
+    fn clustered(&self, cell: f64, origin: &Vector3<f64>) -> TriMesh {
+        let mut index: HashMap<[i64; 3], u32> = HashMap::new();
+        let mut sums: Vec<(Vector3<f64>, f64)> = Vec::new();
+        let map: Vec<u32> = self
+            .vertices
+            .iter()
+            .map(|v| {
+                let key = ((v.coords - origin) / cell).map(|x| x.floor() as i64);
+                let k = *index.entry([key.x, key.y, key.z]).or_insert_with(|| {
+                    sums.push((Vector3::zeros(), 0.0));
+                    (sums.len() - 1) as u32
+                });
+                sums[k as usize].0 += v.coords;
+                sums[k as usize].1 += 1.0;
+                k
+            })
+            .collect();
+        let vertices = sums.iter().map(|(s, n)| Point3::from(s / *n)).collect();
+        let mut seen = std::collections::HashSet::new();
+        let mut triangles = Vec::new();
+        for t in &self.triangles {
+            let t = t.map(|i| map[i as usize]);
+            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+                continue;
+            }
+            // The same three corners in any order (rotations kept distinct from reversals).
+            let r = (0..3).map(|k| [t[k], t[(k + 1) % 3], t[(k + 2) % 3]]).min().unwrap_or(t);
+            if seen.insert(r) {
+                triangles.push(t);
+            }
+        }
+        TriMesh { vertices, triangles }
+    }
 }
 
 /// Positions, and triangles as indices into them.
 type Soup = (Vec<[f64; 3]>, Vec<[usize; 3]>);
 
-/// The positions and triangles of `path` (`.obj` or `.stl`), as in the file;
+/// The positions and triangles of `path` (`.obj`, `.stl` or `.dae`), as in the file;
 /// at most `max_triangles`.
 fn read_soup(path: &Path, max_triangles: usize) -> Result<Soup, Error> {
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
@@ -215,7 +281,20 @@ fn read_soup(path: &Path, max_triangles: usize) -> Result<Soup, Error> {
             let positions = mesh.vertices.iter().map(|v| v.0.map(f64::from)).collect();
             (positions, mesh.faces.iter().map(|f| f.vertices).collect())
         }
-        _ => return Err(bad(path, "a mesh file is .obj or .stl".into())),
+        Some("dae") => {
+            // COLLADA by mesh-loader: its unit, up axis and node transforms applied.
+            let scene = mesh_loader::collada::from_slice(&bytes)
+                .map_err(|e| bad(path, format!("not a readable COLLADA (.dae) file: {e}")))?;
+            let mut positions = Vec::new();
+            let mut triangles = Vec::new();
+            for m in &scene.meshes {
+                let base = positions.len();
+                positions.extend(m.vertices.iter().map(|v| v.map(f64::from)));
+                triangles.extend(m.faces.iter().map(|f| f.map(|i| base + i as usize)));
+            }
+            (positions, triangles)
+        }
+        _ => return Err(bad(path, "a mesh file is .obj, .stl or .dae".into())),
     };
     if triangles.len() > max_triangles {
         return Err(bad(

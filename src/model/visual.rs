@@ -1,6 +1,8 @@
 //! What a recording draws of the robot: each link's URDF visuals, with mesh
 //! files found and read (OBJ, STL), and a primitive stand-in for a link whose
 //! meshes cannot be found or read, so that every link of the arm is drawn.
+//! Meshes are read from OBJ, STL and COLLADA (DAE) files; a robot's meshes
+//! beyond [`DRAWN_TRIANGLES`] in all are simplified for drawing.
 //!
 //! **Where a mesh is looked for.** `package://PKG/REST` in each search folder
 //! `DIR`, in order: `DIR/PKG/REST`, then `DIR/S` for every tail `S` of `REST`
@@ -118,6 +120,13 @@ fn search_dirs(urdf_dir: Option<&Path>, search: &[PathBuf]) -> Vec<PathBuf> {
     dirs
 }
 
+/// At most this many triangles of meshes are drawn for a robot: the meshes of
+/// a robot with more are each simplified ([`TriMesh::simplified`]) to their
+/// share. The makers' Panda's DAE visuals have 134 913 triangles (3.6 MB on
+/// `/robot_geometry` each second); the xArm7's STL meshes 41 096, drawn as
+/// they are.
+pub const DRAWN_TRIANGLES: usize = 50_000;
+
 impl RobotVisuals {
     /// Every link of `tree` with visuals, meshes read (at most `max_triangles`
     /// each), and a stand-in for each link whose visuals are all missing meshes
@@ -178,7 +187,30 @@ impl RobotVisuals {
                 out.links.push(LinkDrawing { link: link.name.clone(), parts, stand_in: false });
             }
         }
+        out.simplify(DRAWN_TRIANGLES);
         out
+    }
+
+    /// Each mesh simplified to its share of `budget` triangles when all of
+    /// them together have more.
+    fn simplify(&mut self, budget: usize) {
+        let mesh = |p: &Part| match p.solid.as_ref() {
+            Solid::Mesh(m) => m.triangles.len(),
+            _ => 0,
+        };
+        let total: usize = self.links.iter().flat_map(|l| &l.parts).map(mesh).sum();
+        if total <= budget {
+            return;
+        }
+        let mut done: BTreeMap<*const Solid, Arc<Solid>> = BTreeMap::new();
+        for part in self.links.iter_mut().flat_map(|l| l.parts.iter_mut()) {
+            if let Solid::Mesh(m) = part.solid.as_ref() {
+                let share = (m.triangles.len() as f64 * budget as f64 / total as f64).floor() as usize;
+                let key = Arc::as_ptr(&part.solid);
+                part.solid =
+                    done.entry(key).or_insert_with(|| Arc::new(Solid::Mesh(m.simplified(share.max(12))))).clone();
+            }
+        }
     }
 
     /// One line naming the meshes that could not be drawn, `None` when all were.
