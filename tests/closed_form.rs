@@ -114,3 +114,59 @@ fn ik_failures_say_whether_out_of_reach_blocked_by_a_limit_or_not_found() {
     let s = solve_pose_or_diagnose(&chain, &mut data, tip, &fine, &q0, &q0, &settings).unwrap();
     assert!((s.q[0] + 0.7).abs() < 1e-6 && (s.q[1] - 0.4).abs() < 1e-6, "{:?}", s.q);
 }
+
+/// A planar arm of three 0.3 m links, joints within ±2 rad, moving in the x-y plane.
+fn three_link() -> Chain {
+    let mut s = String::from("<robot name=\"planar3\"><link name=\"l0\"/>");
+    for i in 1..=3 {
+        s += &format!("<link name=\"l{i}\"><inertial><mass value=\"1\"/><inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial></link>");
+        let o = if i == 1 { 0.0 } else { 0.3 };
+        s += &format!("<joint name=\"j{i}\" type=\"revolute\"><parent link=\"l{}\"/><child link=\"l{i}\"/><origin xyz=\"{o} 0 0\"/><axis xyz=\"0 0 1\"/><limit lower=\"-2\" upper=\"2\" effort=\"1\" velocity=\"1\"/></joint>", i - 1);
+    }
+    s += "<link name=\"tip\"/><joint name=\"t\" type=\"fixed\"><parent link=\"l3\"/><child link=\"tip\"/><origin xyz=\"0.3 0 0\"/></joint></robot>";
+    let tree = RobotTree::from_urdf_str(&s, "planar3.urdf").unwrap();
+    Chain::new(&tree, "l0", "tip", &ChainOptions::default()).unwrap()
+}
+
+/// A pose the start posture's basin and the configured restarts (8 Halton
+/// seeds) miss, built so: the three-link arm folded at (1.88, 1.54, 1.88)
+/// rad, started from its mirror image scaled by 0.9 (found by a scan of such
+/// pairs). The wider search of `solve_pose_or_diagnose` reaches it: the tool
+/// pose by FK to 1e-9 m, inside the limits.
+#[test]
+fn the_wider_search_reaches_a_pose_the_configured_restarts_miss() {
+    use postgrasp::kinematics::ik::{solve_pose_or_diagnose, solve_pose_with_restarts, IkSettings};
+    let chain = three_link();
+    let tip = chain.frame_id("tip").unwrap();
+    let mut data = Data::new(&chain);
+    let qt = [1.88, 1.538181818181818, 1.88];
+    let target = frame_placement(&chain, &mut data, &qt, tip);
+    let q0: Vec<f64> = qt.iter().map(|q| -0.9 * q).collect();
+    let settings = IkSettings::default();
+    assert_eq!(settings.restarts, 8);
+    let configured = solve_pose_with_restarts(&chain, &mut data, tip, &target, &q0, &q0, &settings);
+    assert!(!configured.converged, "the configured restarts reach it: no test");
+    let found = solve_pose_or_diagnose(&chain, &mut data, tip, &target, &q0, &q0, &settings).expect("the wider search");
+    let reached = frame_placement(&chain, &mut data, &found.q, tip);
+    assert!((reached.translation.vector - target.translation.vector).norm() < 1e-9);
+    assert!((reached.rotation.inverse() * target.rotation).angle() < 1e-9);
+    assert!(found.q.iter().all(|q| (-2.0..=2.0).contains(q)), "{:?}", found.q);
+}
+
+/// The IK's choice among converged seeds: the solution nearer the rest
+/// posture; at the same distance (the two postures mirror images about it),
+/// the one farther from a joint limit, each margin a fraction of the ±2 rad range.
+#[test]
+fn ik_ties_go_to_the_larger_joint_limit_margin() {
+    use postgrasp::kinematics::ik::{limit_margin, prefer};
+    let chain = three_link();
+    let rest = [0.0, 0.0, 0.0];
+    let (near_limit, mid) = ([1.9, 0.0, 0.0], [0.0, 1.9 * 0.6, 1.9 * 0.8]);
+    // |near_limit - rest| = |mid - rest| = 1.9.
+    assert!((limit_margin(&chain, &near_limit) - 0.1 / 4.0).abs() < 1e-12);
+    assert!((limit_margin(&chain, &mid) - (2.0 - 1.52) / 4.0).abs() < 1e-12);
+    assert!(prefer(&chain, &rest, &mid, &near_limit) && !prefer(&chain, &rest, &near_limit, &mid));
+    // Not a tie: nearer wins whatever the margin.
+    let nearer = [1.8, 0.0, 0.0];
+    assert!(prefer(&chain, &rest, &nearer, &mid));
+}

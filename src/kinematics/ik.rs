@@ -192,8 +192,9 @@ fn halton(mut k: usize, b: usize) -> f64 {
 
 /// [`solve_pose`] from `q_init`, and if that fails, from up to `restarts` more
 /// seeds spread over the joint ranges (a Halton sequence, so the same every run).
-/// Among the seeds that converge, the solution closest to `q_rest` wins; if
-/// none does, the attempt with the smallest remaining error is returned.
+/// Among the seeds that converge, the solution closest to `q_rest` wins (a tie,
+/// within [`TIE_DISTANCE`], goes to the larger [`limit_margin`]); if none
+/// does, the attempt with the smallest remaining error is returned.
 #[must_use]
 pub fn solve_pose_with_restarts(
     chain: &Chain,
@@ -228,7 +229,6 @@ impl PoseProblem<'_> {
     /// smallest remaining error.
     fn solve_from_seeds(&self, data: &mut Data, seeds: RangeInclusive<usize>, mut closest: IkSolution) -> IkSolution {
         const PRIMES: [usize; 10] = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29];
-        let dist = |q: &[f64]| q.iter().zip(self.q_rest).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
         let mut best: Option<IkSolution> = None;
         for k in seeds {
             let seed: Vec<f64> = self
@@ -246,7 +246,7 @@ impl PoseProblem<'_> {
                 })
                 .collect();
             let s = solve_pose(self.chain, data, self.frame, self.target, &seed, self.q_rest, self.max_iterations);
-            if s.converged && best.as_ref().is_none_or(|b| dist(&s.q) < dist(&b.q)) {
+            if s.converged && best.as_ref().is_none_or(|b| self.better(&s.q, &b.q)) {
                 best = Some(s);
             } else if !s.converged && best.is_none() {
                 let err = |x: &IkSolution| x.position_error + x.orientation_error;
@@ -258,6 +258,46 @@ impl PoseProblem<'_> {
         // None converged: report the attempt that came closest.
         best.unwrap_or(closest)
     }
+
+    fn better(&self, a: &[f64], b: &[f64]) -> bool {
+        prefer(self.chain, self.q_rest, a, b)
+    }
+}
+
+/// Whether solution `a` beats solution `b`: nearer to `q_rest`; at the same
+/// distance (within [`TIE_DISTANCE`]), farther from its nearest joint limit
+/// ([`limit_margin`]).
+#[must_use]
+pub fn prefer(chain: &Chain, q_rest: &[f64], a: &[f64], b: &[f64]) -> bool {
+    let dist = |q: &[f64]| q.iter().zip(q_rest).map(|(x, r)| (x - r) * (x - r)).sum::<f64>().sqrt();
+    let (da, db) = (dist(a), dist(b));
+    if (da - db).abs() > TIE_DISTANCE {
+        return da < db;
+    }
+    limit_margin(chain, a) > limit_margin(chain, b)
+}
+
+/// Two solutions this close in their distance to the rest posture (rad, the
+/// Euclidean norm over the joints) are a tie, broken by [`limit_margin`].
+pub const TIE_DISTANCE: f64 = 1e-6;
+
+/// The smallest distance of `q` from a joint limit, each as a fraction of its
+/// joint's range (0 at a limit, 0.5 at mid-range; joints without limits count 0.5).
+#[must_use]
+pub fn limit_margin(chain: &Chain, q: &[f64]) -> f64 {
+    chain
+        .bodies
+        .iter()
+        .zip(q)
+        .map(|(b, x)| {
+            let (lo, hi) = (b.limit.lower, b.limit.upper);
+            if lo.is_finite() && hi.is_finite() && hi > lo {
+                ((x - lo).min(hi - x) / (hi - lo)).max(0.0)
+            } else {
+                0.5
+            }
+        })
+        .fold(0.5, f64::min)
 }
 
 /// Seeds of the second, wider search when the configured restarts miss a pose
