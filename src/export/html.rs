@@ -450,7 +450,7 @@ pub const MAX_PARETO_POINTS: usize = 5000;
 /// and draws it on the object), the front, the weighted-sum choice and the
 /// knee, and the candidates' table. `report` is `pareto_<task>.json` as JSON.
 #[must_use]
-pub fn pareto_page(report: &serde_json::Value, object_size: [f64; 3], title: &str) -> String {
+pub fn pareto_page(report: &serde_json::Value, object: &crate::model::Solid, title: &str) -> String {
     let all = report["candidates"].as_array().cloned().unwrap_or_default();
     let front: Vec<u64> = report["front"]
         .as_array()
@@ -482,7 +482,7 @@ pub fn pareto_page(report: &serde_json::Value, object_size: [f64; 3], title: &st
         .collect();
     let data = json!({
         "task": report["task"], "objectives": report["objectives"], "front": front,
-        "weighted": report["weighted_sum_choice"], "knee": report["knee"], "points": points, "object": object_size,
+        "weighted": report["weighted_sum_choice"], "knee": report["knee"], "points": points, "object": outline(object),
     });
     let data = serde_json::to_string(&data).unwrap_or_else(|_| "{}".into()).replace("</", "<\\/");
     let note = if left_out > 0 {
@@ -558,14 +558,13 @@ function pick(g) {
   drawGrasp(p);
 }
 function drawGrasp(p) {
-  const c = document.getElementById('grasp'), g = c.getContext('2d'), s = D.object.map(x => x / 2), sc = 260 / Math.max(...D.object) * 1.2;
-  const P = v => { const yaw = -0.8, pit = 0.5, x = v[0] * Math.cos(yaw) - v[1] * Math.sin(yaw), y = v[0] * Math.sin(yaw) + v[1] * Math.cos(yaw);
-    return [c.width / 2 + x * sc, c.height / 2 - (y * Math.sin(pit) + v[2] * Math.cos(pit)) * sc]; };
+  const c = document.getElementById('grasp'), g = c.getContext('2d'), O = D.object, m = O.centre, sc = 190 / O.extent;
+  const P = v => { const yaw = -0.8, pit = 0.5, u = [v[0] - m[0], v[1] - m[1], v[2] - m[2]];
+    const x = u[0] * Math.cos(yaw) - u[1] * Math.sin(yaw), y = u[0] * Math.sin(yaw) + u[1] * Math.cos(yaw);
+    return [c.width / 2 + x * sc, c.height / 2 - (y * Math.sin(pit) + u[2] * Math.cos(pit)) * sc]; };
   g.clearRect(0, 0, c.width, c.height); g.strokeStyle = '#555'; g.lineWidth = 1;
-  const E = [[0,1],[1,3],[3,2],[2,0],[4,5],[5,7],[7,6],[6,4],[0,4],[1,5],[2,6],[3,7]];
-  const V = [...Array(8).keys()].map(k => [(k & 1 ? 1 : -1) * s[0], (k & 2 ? 1 : -1) * s[1], (k & 4 ? 1 : -1) * s[2]]);
-  E.forEach(([a, b]) => { const A = P(V[a]), B = P(V[b]); g.beginPath(); g.moveTo(A[0], A[1]); g.lineTo(B[0], B[1]); g.stroke(); });
-  const at = p.position, ap = p.approach || [0, 0, 1], cl = p.closing || [0, 1, 0], L = 0.25 * Math.max(...D.object);
+  O.segments.forEach(e => { const A = P(e.slice(0, 3)), B = P(e.slice(3)); g.beginPath(); g.moveTo(A[0], A[1]); g.lineTo(B[0], B[1]); g.stroke(); });
+  const at = p.position, ap = p.approach || [0, 0, 1], cl = p.closing || [0, 1, 0], L = 0.25 * O.extent;
   const A = P(at), B = P([at[0] - ap[0] * L, at[1] - ap[1] * L, at[2] - ap[2] * L]);
   g.strokeStyle = '#d62728'; g.lineWidth = 3; g.beginPath(); g.moveTo(B[0], B[1]); g.lineTo(A[0], A[1]); g.stroke();
   const F1 = P([at[0] + cl[0] * L / 2, at[1] + cl[1] * L / 2, at[2] + cl[2] * L / 2]), F2 = P([at[0] - cl[0] * L / 2, at[1] - cl[1] * L / 2, at[2] - cl[2] * L / 2]);
@@ -724,6 +723,80 @@ pub fn robust_page(
     )
 }
 
+/// The object's outline for the pareto page's grasp view: line segments
+/// `[x1, y1, z1, x2, y2, z2]` in the object frame (a box's 12 edges; a
+/// cylinder's two rims of 32 sides and 4 lines along it; a sphere's three
+/// great circles; a mesh's edges where its surface bends by more than 30°,
+/// at most 4000), its bounding box's centre and largest edge.
+fn outline(solid: &crate::model::Solid) -> serde_json::Value {
+    use crate::model::Solid;
+    use nalgebra::Vector3;
+    let (size, centre) = solid.bounding_box();
+    let circle = |r: f64, f: &dyn Fn(f64, f64) -> Vector3<f64>| -> Vec<[Vector3<f64>; 2]> {
+        (0..32)
+            .map(|k| {
+                let (a, b) = [k, k + 1].map(|i| std::f64::consts::TAU * f64::from(i) / 32.0).into();
+                [f(r * a.cos(), r * a.sin()), f(r * b.cos(), r * b.sin())]
+            })
+            .collect()
+    };
+    let segments: Vec<[Vector3<f64>; 2]> = match solid {
+        Solid::Box { size } => {
+            let h = size / 2.0;
+            let v = |k: usize| {
+                Vector3::new(
+                    if k & 1 > 0 { h.x } else { -h.x },
+                    if k & 2 > 0 { h.y } else { -h.y },
+                    if k & 4 > 0 { h.z } else { -h.z },
+                )
+            };
+            [(0, 1), (1, 3), (3, 2), (2, 0), (4, 5), (5, 7), (7, 6), (6, 4), (0, 4), (1, 5), (2, 6), (3, 7)]
+                .iter()
+                .map(|&(a, b)| [v(a), v(b)])
+                .collect()
+        }
+        Solid::Cylinder { radius, length } => {
+            let h = length / 2.0;
+            let mut s = circle(*radius, &|x, y| Vector3::new(x, y, -h));
+            s.extend(circle(*radius, &|x, y| Vector3::new(x, y, h)));
+            s.extend(
+                [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)]
+                    .map(|(x, y)| [Vector3::new(x * radius, y * radius, -h), Vector3::new(x * radius, y * radius, h)]),
+            );
+            s
+        }
+        Solid::Sphere { radius } => {
+            let mut s = circle(*radius, &|x, y| Vector3::new(x, y, 0.0));
+            s.extend(circle(*radius, &|x, y| Vector3::new(x, 0.0, y)));
+            s.extend(circle(*radius, &|x, y| Vector3::new(0.0, x, y)));
+            s
+        }
+        Solid::Mesh(m) => {
+            let normal = |t: &[u32; 3]| {
+                let [a, b, c] = t.map(|i| m.vertices[i as usize]);
+                (b - a).cross(&(c - a)).normalize()
+            };
+            let mut faces: std::collections::BTreeMap<(u32, u32), Vec<usize>> = std::collections::BTreeMap::new();
+            for (k, t) in m.triangles.iter().enumerate() {
+                for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                    faces.entry((a.min(b), a.max(b))).or_default().push(k);
+                }
+            }
+            let bend = 30f64.to_radians().cos();
+            faces
+                .iter()
+                .filter(|(_, f)| f.len() != 2 || normal(&m.triangles[f[0]]).dot(&normal(&m.triangles[f[1]])) < bend)
+                .take(4000)
+                .map(|(&(a, b), _)| [m.vertices[a as usize].coords, m.vertices[b as usize].coords])
+                .collect()
+        }
+    };
+    let round = |x: f64| (x * 1e6).round() / 1e6;
+    let lines: Vec<[f64; 6]> = segments.iter().map(|[a, b]| [a.x, a.y, a.z, b.x, b.y, b.z].map(round)).collect();
+    let middle = [centre.x, centre.y, centre.z].map(round);
+    serde_json::json!({ "segments": lines, "centre": middle, "extent": size.max() })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -731,6 +804,60 @@ mod tests {
     use crate::model::{ChainOptions, Data};
     use crate::spatial::Pose;
     use nalgebra::{Quaternion, Translation3, Unit, Vector3};
+
+    /// The grasp view's outline of a box, given as a box and as its 12-triangle
+    /// mesh (offset from its frame): the same 12 edges, each as long as the box's
+    /// sides (4 of each), the face diagonals of the mesh left out (flat there).
+    #[test]
+    fn a_box_and_its_mesh_have_the_same_outline() {
+        let size = [0.5, 0.15, 0.2];
+        let mut p = Vec::new();
+        for k in 0..8usize {
+            p.push([
+                0.3 + if k & 1 > 0 { 0.25 } else { -0.25 },
+                if k & 2 > 0 { 0.075 } else { -0.075 },
+                if k & 4 > 0 { 0.1 } else { -0.1 },
+            ]);
+        }
+        let t = [
+            [0, 2, 1],
+            [1, 2, 3],
+            [4, 5, 6],
+            [5, 7, 6],
+            [0, 1, 4],
+            [1, 5, 4],
+            [2, 6, 3],
+            [3, 6, 7],
+            [0, 4, 2],
+            [2, 4, 6],
+            [1, 3, 5],
+            [3, 7, 5],
+        ];
+        let mesh = crate::model::TriMesh::from_parts(std::path::Path::new("box"), &p, &t, 1.0).unwrap();
+        let lengths = |v: &serde_json::Value| {
+            let mut l: Vec<f64> = v["segments"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|s| {
+                    let s: Vec<f64> = s.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+                    ((s[3] - s[0]).powi(2) + (s[4] - s[1]).powi(2) + (s[5] - s[2]).powi(2)).sqrt()
+                })
+                .collect();
+            l.sort_by(f64::total_cmp);
+            l
+        };
+        let want: Vec<f64> = [size[1]; 4].into_iter().chain([size[2]; 4]).chain([size[0]; 4]).collect();
+        for v in [outline(&crate::model::Solid::Box { size: size.into() }), outline(&crate::model::Solid::Mesh(mesh))] {
+            let got = lengths(&v);
+            assert_eq!(got.len(), 12, "{v}");
+            assert!(got.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-9), "{got:?}");
+        }
+        let m = outline(&crate::model::Solid::Mesh(
+            crate::model::TriMesh::from_parts(std::path::Path::new("box"), &p, &t, 1.0).unwrap(),
+        ));
+        assert_eq!(m["centre"], serde_json::json!([0.3, 0.0, 0.0]));
+    }
 
     fn pose_of(a: &serde_json::Value) -> Pose {
         let v: Vec<f64> = a.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();

@@ -533,14 +533,41 @@ pub struct GraspMark {
 /// The candidates on the cuboid in three orthographic views (top, front, side),
 /// each a dot at the grasp point with a tick back along the approach direction:
 /// red on the Pareto front, blue feasible, grey rejected.
-pub fn grasps_on_object(title: &str, size: [f64; 3], marks: &[GraspMark]) -> Result<Figure, String> {
-    render(&GraspViews { title, size, marks })
+pub fn grasps_on_object(title: &str, solid: &crate::model::Solid, marks: &[GraspMark]) -> Result<Figure, String> {
+    render(&GraspViews { title, solid, marks })
 }
 
 struct GraspViews<'a> {
     title: &'a str,
-    size: [f64; 3],
+    solid: &'a crate::model::Solid,
     marks: &'a [GraspMark],
+}
+
+/// The object as seen along one axis: filled polygons in the view's
+/// coordinates `(kx, ky)` (a rectangle, a disc of 48 sides, or each triangle
+/// of a mesh, whose union is its silhouette).
+fn silhouette(solid: &crate::model::Solid, kx: usize, ky: usize) -> Vec<Vec<(f64, f64)>> {
+    use crate::model::Solid;
+    let disc = |r: f64| -> Vec<(f64, f64)> {
+        (0..48).map(|k| std::f64::consts::TAU * f64::from(k) / 48.0).map(|a| (r * a.cos(), r * a.sin())).collect()
+    };
+    let rect = |hx: f64, hy: f64| vec![(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)];
+    match solid {
+        Solid::Box { size } => vec![rect(size[kx] / 2.0, size[ky] / 2.0)],
+        Solid::Sphere { radius } => vec![disc(*radius)],
+        Solid::Cylinder { radius, length } => {
+            if ky == 2 {
+                vec![rect(*radius, length / 2.0)]
+            } else {
+                vec![disc(*radius)]
+            }
+        }
+        Solid::Mesh(m) => m
+            .triangles
+            .iter()
+            .map(|t| t.iter().map(|&i| (m.vertices[i as usize][kx], m.vertices[i as usize][ky])).collect())
+            .collect(),
+    }
 }
 
 impl Drawable for GraspViews<'_> {
@@ -552,18 +579,21 @@ impl Drawable for GraspViews<'_> {
         root.fill(&WHITE).map_err(e)?;
         let root = root.titled(self.title, (FONT, 22)).map_err(e)?;
         let panels = root.split_evenly((1, 3));
-        let h = self.size.map(|s| s / 2.0);
+        let (size, centre) = self.solid.bounding_box();
+        let h = size / 2.0;
+        let lowest = centre.z - h.z;
         let reach = 0.06;
         let views =
             [("top view (from +z)", 0usize, 1usize), ("front view (from −y)", 0, 2), ("side view (from +x)", 1, 2)];
         for (panel, (name, kx, ky)) in panels.iter().zip(views) {
             let half = h[kx].max(h[ky]) + reach;
+            let (cx, cy) = (centre[kx], centre[ky]);
             let mut chart = ChartBuilder::on(panel)
                 .caption(name, (FONT, 16))
                 .margin(12)
                 .x_label_area_size(40)
                 .y_label_area_size(55)
-                .build_cartesian_2d(-half..half, -half..half)
+                .build_cartesian_2d(cx - half..cx + half, cy - half..cy + half)
                 .map_err(e)?;
             let axis = ["x (m)", "y (m)", "z (m)"];
             chart
@@ -577,18 +607,22 @@ impl Drawable for GraspViews<'_> {
                 .axis_desc_style((FONT, 14))
                 .draw()
                 .map_err(e)?;
-            chart
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(-h[kx], -h[ky]), (h[kx], h[ky])],
-                    RGBColor(235, 225, 200).filled(),
-                )))
-                .map_err(e)?;
-            chart
-                .draw_series(std::iter::once(Rectangle::new([(-h[kx], -h[ky]), (h[kx], h[ky])], BLACK.stroke_width(1))))
-                .map_err(e)?;
+            let shape = silhouette(self.solid, kx, ky);
+            let fill = RGBColor(235, 225, 200);
+            chart.draw_series(shape.iter().map(|p| Polygon::new(p.clone(), fill.filled()))).map_err(e)?;
+            if !matches!(self.solid, crate::model::Solid::Mesh(_)) {
+                chart
+                    .draw_series(
+                        shape.iter().map(|p| PathElement::new([&p[..], &p[..1]].concat(), BLACK.stroke_width(1))),
+                    )
+                    .map_err(e)?;
+            }
             if ky == 2 {
                 chart
-                    .draw_series(LineSeries::new([(-half, -h[2]), (half, -h[2])], RGBColor(90, 60, 30).stroke_width(3)))
+                    .draw_series(LineSeries::new(
+                        [(cx - half, lowest), (cx + half, lowest)],
+                        RGBColor(90, 60, 30).stroke_width(3),
+                    ))
                     .map_err(e)?;
             }
             let mut order: Vec<&GraspMark> = self.marks.iter().collect();

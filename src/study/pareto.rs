@@ -106,14 +106,14 @@ impl Study for Comparison {
         write_bytes(&json_path, pretty(&report)?.as_bytes())?;
         write_atomic(&dir.join(format!("{stem}.csv")), |w| csv::pareto_candidates(w, &report))?;
         write_atomic(&dir.join(format!("{stem}_chosen.csv")), |w| csv::chosen_candidates(w, &report))?;
-        for (kind, fig) in figures(&report, setup.scene.object.size.into()) {
+        for (kind, fig) in figures(&report, &setup.scene.object.solid) {
             let fig = drawn(&format!("the Pareto {kind} figure"), fig)?;
             write_figure(&dir, &format!("{stem}_{kind}"), &fig)?;
         }
         let title =
             format!("postgrasp pareto: {} on {} ({})", task.name, setup.scene.description, self.base.inputs.grasp_set);
         let value = serde_json::to_value(&report).map_err(|e| crate::error::Failure::Internal(e.to_string()))?;
-        let page = crate::export::html::pareto_page(&value, setup.scene.object.size.into(), &title);
+        let page = crate::export::html::pareto_page(&value, &setup.scene.object.solid, &title);
         write_bytes(&dir.join("index.html"), page.as_bytes())?;
         console.say(&markdown::pareto_text(&report, task, &json_path));
         Ok(report)
@@ -121,7 +121,10 @@ impl Study for Comparison {
 }
 
 /// The objective-space projections, parallel coordinates and the candidates on the object.
-fn figures(r: &ParetoReport, size: [f64; 3]) -> [(&'static str, Result<plots::Figure, String>); 3] {
+fn figures<'a>(
+    r: &'a ParetoReport,
+    solid: &'a crate::model::Solid,
+) -> [(&'static str, Result<plots::Figure, String>); 3] {
     let points: Vec<plots::ParetoPoint> = r
         .candidates
         .iter()
@@ -169,7 +172,7 @@ fn figures(r: &ParetoReport, size: [f64; 3]) -> [(&'static str, Result<plots::Fi
                     "{name}: {} candidates on the object (red: Pareto front, blue: feasible, grey: rejected; tick: approach)",
                     r.candidate_count
                 ),
-                size,
+                solid,
                 &marks,
             ),
         ),
