@@ -14,7 +14,8 @@ fn pareto_on_the_paper_grasps() {
     let o =
         bin().args(["pareto", "--task", "tasks/task2.toml", "--weights", "1,2,0.5", "--out"]).arg(&p).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(String::from_utf8_lossy(&o.stdout).contains("Pareto front: grasps"));
+    let table = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(table.contains("Pareto front: grasps"));
     let o = bin().args(["evaluate", "--task", "tasks/task2.toml", "--quiet", "--out"]).arg(&e).output().unwrap();
     assert!(o.status.success());
     let par: Value =
@@ -53,6 +54,11 @@ fn pareto_on_the_paper_grasps() {
         ["pareto_task2.csv", "pareto_task2_projections.png", "pareto_task2_parallel.svg", "pareto_task2_grasps.svg"]
     {
         assert!(p.join("report").join(f).exists(), "{f}");
+    }
+    // The printed table and the figures name each minimised cost as docs/selection.md does.
+    let svg = std::fs::read_to_string(p.join("report/pareto_task2_parallel.svg")).unwrap();
+    for label in ["1 − H_TOV/max", "H_TME/max", "H_TEM/max"] {
+        assert!(table.contains(label) && svg.contains(label), "{label} missing");
     }
 }
 

@@ -292,3 +292,15 @@ fn objective_lists_and_weights_are_checked() {
     }
     assert!(check_weights(&three, Some(&[1.0, 1.0])).is_err());
 }
+
+/// `Objective::better` is strict, as its name says: no value is better than
+/// itself, whether the objective is maximised (TOV) or minimised.
+#[test]
+fn a_value_is_not_better_than_itself() {
+    use postgrasp::metrics::objective::Objective;
+    for o in Objective::ALL {
+        assert!(!o.better(1.0, 1.0), "{o:?}");
+    }
+    assert!(Objective::Tov.better(2.0, 1.0) && !Objective::Tov.better(1.0, 2.0));
+    assert!(Objective::Tme.better(1.0, 2.0) && !Objective::Tme.better(2.0, 1.0));
+}
