@@ -834,6 +834,7 @@ mod tests {
             [3, 7, 5],
         ];
         let mesh = crate::model::TriMesh::from_parts(std::path::Path::new("box"), &p, &t, 1.0).unwrap();
+        let of_mesh = outline(&crate::model::Solid::Mesh(mesh));
         let lengths = |v: &serde_json::Value| {
             let mut l: Vec<f64> = v["segments"]
                 .as_array()
@@ -848,15 +849,12 @@ mod tests {
             l
         };
         let want: Vec<f64> = [size[1]; 4].into_iter().chain([size[2]; 4]).chain([size[0]; 4]).collect();
-        for v in [outline(&crate::model::Solid::Box { size: size.into() }), outline(&crate::model::Solid::Mesh(mesh))] {
-            let got = lengths(&v);
+        for v in [&outline(&crate::model::Solid::Box { size: size.into() }), &of_mesh] {
+            let got = lengths(v);
             assert_eq!(got.len(), 12, "{v}");
             assert!(got.iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-9), "{got:?}");
         }
-        let m = outline(&crate::model::Solid::Mesh(
-            crate::model::TriMesh::from_parts(std::path::Path::new("box"), &p, &t, 1.0).unwrap(),
-        ));
-        assert_eq!(m["centre"], serde_json::json!([0.3, 0.0, 0.0]));
+        assert_eq!(of_mesh["centre"], serde_json::json!([0.3, 0.0, 0.0]));
     }
 
     fn pose_of(a: &serde_json::Value) -> Pose {

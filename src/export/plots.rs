@@ -543,6 +543,10 @@ struct GraspViews<'a> {
     marks: &'a [GraspMark],
 }
 
+/// At most this many of a mesh's triangles are drawn per view (the shipped
+/// mug's 292 and bottle's 384 are drawn as they are).
+const SILHOUETTE_TRIANGLES: usize = 4000;
+
 /// The object as seen along one axis: filled polygons in the view's
 /// coordinates `(kx, ky)` (a rectangle, a disc of 48 sides, or each triangle
 /// of a mesh, whose union is its silhouette).
@@ -562,11 +566,14 @@ fn silhouette(solid: &crate::model::Solid, kx: usize, ky: usize) -> Vec<Vec<(f64
                 vec![disc(*radius)]
             }
         }
-        Solid::Mesh(m) => m
-            .triangles
-            .iter()
-            .map(|t| t.iter().map(|&i| (m.vertices[i as usize][kx], m.vertices[i as usize][ky])).collect())
-            .collect(),
+        Solid::Mesh(m) => {
+            // A scan's 200 000 triangles would be 600 000 polygons in the SVG.
+            let m = m.simplified(SILHOUETTE_TRIANGLES);
+            m.triangles
+                .iter()
+                .map(|t| t.iter().map(|&i| (m.vertices[i as usize][kx], m.vertices[i as usize][ky])).collect())
+                .collect()
+        }
     }
 }
 

@@ -32,7 +32,7 @@ fn bad(path: &Path, reason: String) -> Error {
 }
 
 impl TriMesh {
-    /// Read `path` (`.obj` or `.stl`), its coordinates times `scale`, and
+    /// Read `path` (`.obj`, `.stl` or `.dae`), its coordinates times `scale`, and
     /// check that it bounds a solid. `max_triangles` bounds its size.
     pub fn from_file(path: &Path, scale: f64, max_triangles: usize) -> Result<TriMesh, Error> {
         let (positions, triangles) = read_soup(path, max_triangles)?;
@@ -52,24 +52,12 @@ impl TriMesh {
     /// often do not).
     pub fn surface_from_file(path: &Path, scale: Vector3<f64>, max_triangles: usize) -> Result<TriMesh, Error> {
         let (positions, triangles) = read_soup(path, max_triangles)?;
-        if let Some((i, p)) = positions.iter().enumerate().find(|(_, p)| p.iter().any(|x| !x.is_finite())) {
-            return Err(bad(path, format!("vertex {} is not finite: {p:?}", i + 1)));
-        }
-        let (vertices, map) = merge(&positions, |p| [p[0] * scale.x, p[1] * scale.y, p[2] * scale.z]);
-        let mut tris = Vec::with_capacity(triangles.len());
-        for (k, t) in triangles.iter().enumerate() {
-            if let Some(&i) = t.iter().find(|&&i| i >= positions.len()) {
-                return Err(bad(path, format!("triangle {} names vertex {}, of {}", k + 1, i + 1, positions.len())));
-            }
-            let t = t.map(|i| map[i]);
-            if t[0] != t[1] && t[1] != t[2] && t[0] != t[2] {
-                tris.push(t);
-            }
-        }
-        if tris.is_empty() {
+        let mut mesh = indexed(path, &positions, &triangles, |p| scale.component_mul(&Vector3::from(*p)).into())?;
+        mesh.triangles.retain(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
+        if mesh.triangles.is_empty() {
             return Err(bad(path, "no triangles".into()));
         }
-        Ok(TriMesh { vertices, triangles: tris })
+        Ok(mesh)
     }
 
     /// A mesh from positions and triangles (indices into them), checked as
@@ -83,26 +71,15 @@ impl TriMesh {
         if triangles.is_empty() {
             return Err(bad(path, "no triangles".into()));
         }
-        if let Some((i, p)) = positions.iter().enumerate().find(|(_, p)| p.iter().any(|x| !x.is_finite())) {
-            return Err(bad(path, format!("vertex {} is not finite: {p:?}", i + 1)));
-        }
-        // Merge equal positions (bit for bit after scaling).
-        let (vertices, map) = merge(positions, |p| p.map(|x| x * scale));
-        let mut tris = Vec::with_capacity(triangles.len());
-        for (k, t) in triangles.iter().enumerate() {
-            if let Some(&i) = t.iter().find(|&&i| i >= positions.len()) {
-                return Err(bad(path, format!("triangle {} names vertex {}, of {}", k + 1, i + 1, positions.len())));
-            }
-            let t = t.map(|i| map[i]);
-            let [a, b, c] = t.map(|i| vertices[i as usize]);
+        let mesh = indexed(path, positions, triangles, |p| p.map(|x| x * scale))?;
+        for (k, t) in mesh.triangles.iter().enumerate() {
+            let [a, b, c] = t.map(|i| mesh.vertices[i as usize]);
             let area2 = (b - a).cross(&(c - a)).norm();
             let longest = [(b - a).norm(), (c - b).norm(), (a - c).norm()].into_iter().fold(0.0, f64::max);
             if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || area2 <= 1e-12 * longest * longest {
                 return Err(bad(path, format!("triangle {} is degenerate (its corners {a}, {b}, {c})", k + 1)));
             }
-            tris.push(t);
         }
-        let mesh = TriMesh { vertices, triangles: tris };
         mesh.check_closed(path)?;
         let v = mesh.volume();
         let extent = mesh.extent();
@@ -305,9 +282,18 @@ fn read_soup(path: &Path, max_triangles: usize) -> Result<Soup, Error> {
     Ok((positions, triangles))
 }
 
-/// Merge positions equal bit for bit after `f` (`+ 0.0` makes −0 and +0 one):
-/// the vertices, each once, and each position's vertex.
-fn merge(positions: &[[f64; 3]], f: impl Fn(&[f64; 3]) -> [f64; 3]) -> (Vec<Point3<f64>>, Vec<u32>) {
+/// The positions after `f`, those equal bit for bit merged (`+ 0.0` makes −0
+/// and +0 one), and the triangles as indices into them, unchecked; an error names a
+/// non-finite position or a triangle naming a position that is not there.
+fn indexed(
+    path: &Path,
+    positions: &[[f64; 3]],
+    triangles: &[[usize; 3]],
+    f: impl Fn(&[f64; 3]) -> [f64; 3],
+) -> Result<TriMesh, Error> {
+    if let Some((i, p)) = positions.iter().enumerate().find(|(_, p)| p.iter().any(|x| !x.is_finite())) {
+        return Err(bad(path, format!("vertex {} is not finite: {p:?}", i + 1)));
+    }
     let mut index: HashMap<[u64; 3], u32> = HashMap::new();
     let mut vertices: Vec<Point3<f64>> = Vec::new();
     let mut map = vec![0u32; positions.len()];
@@ -319,5 +305,12 @@ fn merge(positions: &[[f64; 3]], f: impl Fn(&[f64; 3]) -> [f64; 3]) -> (Vec<Poin
             (vertices.len() - 1) as u32
         });
     }
-    (vertices, map)
+    let mut tris = Vec::with_capacity(triangles.len());
+    for (k, t) in triangles.iter().enumerate() {
+        if let Some(&i) = t.iter().find(|&&i| i >= positions.len()) {
+            return Err(bad(path, format!("triangle {} names vertex {}, of {}", k + 1, i + 1, positions.len())));
+        }
+        tris.push(t.map(|i| map[i]));
+    }
+    Ok(TriMesh { vertices, triangles: tris })
 }

@@ -1,15 +1,15 @@
 //! What a recording draws of the robot: each link's URDF visuals, with mesh
-//! files found and read (OBJ, STL), and a primitive stand-in for a link whose
-//! meshes cannot be found or read, so that every link of the arm is drawn.
-//! Meshes are read from OBJ, STL and COLLADA (DAE) files; a robot's meshes
-//! beyond [`DRAWN_TRIANGLES`] in all are simplified for drawing.
+//! files (OBJ, STL, COLLADA) found and read, and a primitive stand-in for a
+//! link whose meshes cannot be found or read, so that every link of the arm is
+//! drawn. A robot's meshes beyond [`DRAWN_TRIANGLES`] in all are simplified
+//! for drawing.
 //!
 //! **Where a mesh is looked for.** `package://PKG/REST` in each search folder
 //! `DIR`, in order: `DIR/PKG/REST`, then `DIR/S` for every tail `S` of `REST`
 //! of at least two path components, longest first (so a package copied
 //! without its outer folders is still found). `file:///abs` is `/abs`; any
 //! other name is relative to the URDF's folder. The search folders are the
-//! ones given (the scene's `[robot] mesh_path`, `--mesh-path`), then the
+//! ones given (`--mesh-path`, then the scene's `[robot] mesh_path`), then the
 //! URDF's folder and the two above it (a package's `urdf/` beside its
 //! `meshes/`).
 //!

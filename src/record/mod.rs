@@ -333,7 +333,7 @@ const CONTACT_RATE_HZ: f64 = 20.0;
 const CONTACT_ARROW_SCALE: f64 = 0.005;
 const SCENE_RATE_HZ: f64 = 2.0;
 /// `/robot_geometry`'s rate: its meshes make it the largest message (the xArm7's
-/// eight STL meshes: 0.2 MB of a recording each time, compressed), and a
+/// eight STL meshes: 0.42 MB of a recording each time, compressed), and a
 /// viewer that seeks clears what it drew (Foxglove Studio 1.48 redrew nothing
 /// sent once at the start), so about once a second.
 const GEOMETRY_RATE_HZ: f64 = 1.0;
