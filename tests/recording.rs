@@ -277,6 +277,17 @@ fn round_trip(scene: &str, urdf: &str) {
             && parent.contains_key("object")
             && parent.contains_key("table")
     );
+    // The layout's grid lies on a recorded frame, and that frame is the table's top face:
+    // world -> table -> table_top composed gives the scene's table top height.
+    let layout: serde_json::Value =
+        serde_json::from_str(&postgrasp::record::layout_json(&setup.tree, &setup.chain)).unwrap();
+    let grid_frame = layout["configById"]["3D!postgrasp"]["layers"]["grid"]["frameId"].as_str().unwrap();
+    let z_of = |child: &str| {
+        let t = tf.transforms.iter().find(|t| t.child_frame_id == child).unwrap();
+        t.translation.as_ref().unwrap().z
+    };
+    assert_eq!(parent.get(grid_frame), Some(&"table"), "the grid's frame {grid_frame} is recorded, on the table");
+    assert!((z_of("table") + z_of(grid_frame) - setup.scene.table.top()).abs() < 1e-12);
     // The URDF on /robot_description (CDR string) is the project's and parses.
     let d = description.unwrap();
     assert_eq!(&d[..4], &[0, 1, 0, 0], "CDR little-endian encapsulation");
@@ -359,16 +370,73 @@ fn layouts_refer_to_recorded_topics() {
     {
         let setup = postgrasp::pipeline::Setup::new(postgrasp::planning::Scene::from_file(&repo(scene)).unwrap(), None)
             .unwrap();
-        assert_eq!(setup.tree.name, robot);
-        let text = std::fs::read_to_string(repo(&format!("recordings/{robot}.layout.json"))).unwrap();
-        let target: [f64; 3] = setup.scene.object.base_from_object.translation.vector.into();
-        let generated = postgrasp::record::layout_json(&setup.tree, &setup.chain, setup.scene.table.top(), target);
+        let name = postgrasp::record::layout_file(&setup.tree, &setup.chain, setup.scene.arm.as_deref());
+        assert_eq!(name, format!("{robot}.layout.json"), "{scene}");
+        let text = std::fs::read_to_string(repo("recordings").join(&name)).unwrap();
         assert_eq!(
-            text, generated,
-            "recordings/{robot}.layout.json is not what a recording of {scene} writes beside it"
+            text,
+            postgrasp::record::layout_json(&setup.tree, &setup.chain),
+            "recordings/{name} is not what a recording of {scene} writes beside it"
         );
         check_layout(&text, setup.chain.nv(), robot);
     }
+}
+
+/// Layout files never collide: over every shipped scene, Baxter's right arm and
+/// UFactory's xArm7 and a five-joint chain of the same URDF (the maker names its
+/// xArm 5, 6 and 7 all `UF_ROBOT`), two setups that write the same file name
+/// write the same layout; the xArm's two chains write two names.
+#[test]
+fn layouts_of_different_robots_have_different_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut scenes: Vec<std::path::PathBuf> = std::fs::read_dir(repo("scenes"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    scenes.sort();
+    let paper = std::fs::read_to_string(repo("scenes/paper.toml")).unwrap();
+    let right = paper
+        .replace("left_", "right_")
+        .replace("arm = \"left\"", "arm = \"right\"")
+        .replace("../urdf/baxter.urdf", &repo("urdf/baxter.urdf").display().to_string());
+    scenes.push(dir.path().join("right.toml"));
+    std::fs::write(scenes.last().unwrap(), right).unwrap();
+    let xarm_urdf = repo("tests/fixtures/reference/xarm_description/urdf/xarm7.urdf");
+    let xarm = common::xarm7_scene(dir.path(), &xarm_urdf);
+    let text = std::fs::read_to_string(&xarm).unwrap();
+    assert!(text.contains("arm = \"xarm7\"") && text.contains("tool_frame = \"link_eef\""));
+    let five = text
+        .replace("arm = \"xarm7\"", "arm = \"xarm5\"")
+        .replace("tool_frame = \"link_eef\"", "tool_frame = \"link5\"");
+    let start =
+        "start = { joint1 = 0.0, joint2 = 0.3, joint3 = 0.0, joint4 = 1.2, joint5 = 0.0, joint6 = 0.9, joint7 = 0.0 }";
+    assert!(five.contains(start));
+    let five = five.replace(start, "start = { joint1 = 0.0, joint2 = 0.3, joint3 = 0.0, joint4 = 1.2, joint5 = 0.0 }");
+    scenes.push(xarm);
+    scenes.push(dir.path().join("five.toml"));
+    std::fs::write(scenes.last().unwrap(), five).unwrap();
+    let mut seen: BTreeMap<String, (String, std::path::PathBuf)> = BTreeMap::new();
+    for scene in &scenes {
+        let s = postgrasp::planning::Scene::from_file(scene).unwrap_or_else(|e| panic!("{}: {e}", scene.display()));
+        let setup = Setup::new(s, None).unwrap();
+        let name = postgrasp::record::layout_file(&setup.tree, &setup.chain, setup.scene.arm.as_deref());
+        let layout = postgrasp::record::layout_json(&setup.tree, &setup.chain);
+        let (first, from) = seen.entry(name.clone()).or_insert((layout.clone(), scene.clone()));
+        assert_eq!(*first, layout, "{name}: {} and {} write different layouts", from.display(), scene.display());
+    }
+    let names: Vec<&str> = seen.keys().map(String::as_str).collect();
+    assert_eq!(
+        names,
+        [
+            "UF_ROBOT_xarm5.layout.json",
+            "UF_ROBOT_xarm7.layout.json",
+            "baxter.layout.json",
+            "panda.layout.json",
+            "ur5.layout.json"
+        ],
+        "Baxter's two arms share one layout (their joints' labels drop the side)"
+    );
 }
 
 fn check_layout(text: &str, joints: usize, robot: &str) {

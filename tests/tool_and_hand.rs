@@ -11,9 +11,15 @@ use std::path::Path;
 
 /// `evaluate` of task 1, grasps 1, 5 and 9, on a scene: its summary's runs.
 fn evaluate(scene: &Path, out: &Path) -> Vec<Value> {
+    evaluate_with(scene, out, &["--grasps", "1,5,9"])
+}
+
+/// `evaluate` of task 1 with `args` on a scene: its summary's runs.
+fn evaluate_with(scene: &Path, out: &Path, args: &[&str]) -> Vec<Value> {
     let o = bin()
-        .args(["evaluate", "--task", "tasks/task1.toml", "--grasps", "1,5,9", "--quiet", "--scene"])
+        .args(["evaluate", "--task", "tasks/task1.toml", "--quiet", "--scene"])
         .arg(scene)
+        .args(args)
         .arg("--out")
         .arg(out)
         .output()
@@ -189,4 +195,99 @@ fn a_hand_in_the_scene_equals_the_same_hand_in_the_urdf() {
         assert_eq!(o.status.code(), Some(2), "{edit}: {err}");
         assert!(err.contains(want), "{edit}: {err}");
     }
+}
+
+/// Issue 26's whole path on an arm as its maker ships it: the xArm7 of
+/// tests/fixtures/reference, unedited, its TCP 0.172 m beyond the flange by
+/// `tool_offset`, a 0.8 kg hand the URDF lacks by `[gripper] mass`, through
+/// `evaluate`, `pareto --grasps dense`, `simulate` (fixed and friction) and
+/// `sweep` (friction). The welded simulation (rapier's multibody, the hand's
+/// mass on the flange body) and the analytic RNEA (the hand a payload on the
+/// tool frame) give the same joint torques, which they do not without the hand
+/// in one of them (evaluate's effort grows by more than 2 % with it); the sweep's
+/// per-run `grip_agrees` is what the margin and the simulated status say, and
+/// at least 90 % agree.
+#[test]
+fn the_xarm7_as_published_with_a_hand_runs_through_every_command() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = repo("tests/fixtures/reference/xarm_description/urdf/xarm7.urdf");
+    let bare = common::xarm7_scene(dir.path(), &urdf);
+    let text = std::fs::read_to_string(&bare).unwrap();
+    let hand = dir.path().join("xarm7_hand.toml");
+    std::fs::write(
+        &hand,
+        text.replace("[gripper]\n", "[gripper]\nmass = 0.8\ncom = [0.0, 0.0, -0.08]\n")
+            + "[grasp_space]\nspacing = 0.01\ndepth = 0.03\napproaches = [\"top\", \"+x\", \"-x\", \"+y\", \"-y\"]\nboth_flips = true\n",
+    )
+    .unwrap();
+    let run = |args: &[&str]| -> std::process::Output {
+        let o = bin().args(args).arg("--scene").arg(&hand).output().unwrap();
+        assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        o
+    };
+    let read = |p: std::path::PathBuf| -> Value { serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap() };
+    // evaluate: the hand adds effort on every feasible run.
+    let (with, without) =
+        (evaluate_with(&hand, &dir.path().join("ev"), &[]), evaluate_with(&bare, &dir.path().join("ev0"), &[]));
+    let ok: Vec<usize> = (0..with.len()).filter(|&i| with[i]["status"] == "ok").collect();
+    assert!(ok.len() >= 3, "{} of {} ok", ok.len(), with.len());
+    for &i in &ok {
+        let (a, b) = (with[i]["metrics"]["h_tme"].as_f64().unwrap(), without[i]["metrics"]["h_tme"].as_f64().unwrap());
+        assert!(a > 1.02 * b, "grasp {}: effort {a} with the hand, {b} without", i + 1);
+    }
+    // pareto over the dense set: feasible candidates, a front, and the chosen grasps written back.
+    let out = dir.path().join("pa");
+    run(&["pareto", "--task", "tasks/task2.toml", "--grasps", "dense", "--quiet", "--out", out.to_str().unwrap()]);
+    let p = read(out.join("report/pareto_task2.json"));
+    let feasible = p["feasible_count"].as_u64().unwrap();
+    assert!(feasible >= 10 && p["front"].as_array().is_some_and(|f| !f.is_empty()), "{feasible} feasible");
+    // simulate, welded: rapier's torques are the analytic ones to 1e-2 relative RMS on every joint.
+    let out = dir.path().join("sf");
+    run(&[
+        "sweep",
+        "--task",
+        "tasks/task1.toml",
+        "--grasps",
+        "4",
+        "--grasp-model",
+        "fixed",
+        "--no-record",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let s = &read(out.join("report/sim_summary.json"))[0];
+    assert_eq!(s["status"], "ok", "{s}");
+    for (j, r) in s["rel_rms_tau_diff"].as_array().unwrap().iter().enumerate() {
+        assert!(r.as_f64().unwrap() < 1e-2, "joint {}: relative RMS {r}", j + 1);
+    }
+    let o = run(&["simulate", "--task", "tasks/task1.toml", "--grasp", "4", "--grasp-model", "fixed", "--no-record"]);
+    let text = String::from_utf8_lossy(&o.stdout).to_string();
+    let row = text.lines().find(|l| l.trim_start().starts_with("task1")).unwrap_or_else(|| panic!("{text}"));
+    assert!(row.ends_with(" ok"), "{text}");
+    // simulate, friction: the one run compared with its margin.
+    let o = run(&["simulate", "--task", "tasks/task1.toml", "--grasp", "4", "--no-record"]);
+    let text = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(text.contains("Grip margin against the friction simulation: 1 of 1 comparable runs agree"), "{text}");
+    // sweep, friction: every run's grip_agrees is the margin's prediction against its status.
+    let out = dir.path().join("sw");
+    run(&["sweep", "--no-record", "--quiet", "--out", out.to_str().unwrap()]);
+    let runs = read(out.join("report/sim_summary.json"));
+    let (mut comparable, mut agree) = (0, 0);
+    for r in runs.as_array().unwrap() {
+        let margin = r["grip_margin"].as_f64();
+        let held = match r["status"].as_str().unwrap() {
+            "ok" | "misplaced" => Some(true),
+            "slipped" | "dropped" => Some(false),
+            _ => None,
+        };
+        let expected = match (margin, held) {
+            (Some(m), Some(h)) if r["saturation_steps"] == 0 && !(0.8..1.2).contains(&m) => Some(h == (m >= 1.2)),
+            _ => None,
+        };
+        assert_eq!(r["grip_agrees"].as_bool(), expected, "{r}");
+        comparable += usize::from(expected.is_some());
+        agree += usize::from(expected == Some(true));
+    }
+    assert!(comparable >= 10 && agree * 10 >= comparable * 9, "{agree} of {comparable} agree");
 }

@@ -201,6 +201,8 @@ pub fn sim_summary(w: &mut dyn Write, summaries: &[SimSummary], joints: &[&str])
         "grasp_model",
         "max_slip_mm",
         "max_slip_deg",
+        "grip_margin",
+        "grip_agrees",
     ]
     .map(String::from)
     .to_vec();
@@ -212,7 +214,7 @@ pub fn sim_summary(w: &mut dyn Write, summaries: &[SimSummary], joints: &[&str])
             r.grasp.to_string(),
             r.label.clone(),
             r.status.label().to_string(),
-            crate::export::markdown::sim_status_line(r),
+            crate::export::markdown::sim_status_line(r) + &crate::export::markdown::grip_disagreement(r),
             r.steps.to_string(),
         ];
         // A run that never ran has no values: empty cells, not 0.
@@ -221,7 +223,8 @@ pub fn sim_summary(w: &mut dyn Write, summaries: &[SimSummary], joints: &[&str])
         row.push(if r.ran() { r.saturation_steps.to_string() } else { String::new() });
         row.extend([r.replay_max, r.replay_rms].map(ran));
         row.push(r.grasp_model.name().to_string());
-        row.extend([opt(r.max_slip_mm), opt(r.max_slip_deg)]);
+        row.extend([opt(r.max_slip_mm), opt(r.max_slip_deg), opt(r.grip_margin)]);
+        row.push(r.grip_agrees.map_or(String::new(), |a| a.to_string()));
         for v in [&r.rms_tau_diff, &r.max_tau_diff, &r.rel_rms_tau_diff] {
             // Runs that never ran (interrupted, ik_failed) have no per-joint values.
             row.extend((0..joints.len()).map(|i| v.get(i).map_or(String::new(), |x| fmt_f64(*x))));

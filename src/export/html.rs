@@ -300,7 +300,7 @@ pub fn index(
         "object": object_shape(&o.solid),
         "joints": joints,
         "robot": robot_model(&inputs.setup.tree, &inputs.setup.chain),
-        "layout": format!("{}.layout.json", inputs.setup.tree.name),
+        "layout": crate::record::layout_file(&inputs.setup.tree, &inputs.setup.chain, s.arm.as_deref()),
     });
     let more = if skipped > 0 {
         format!("<p class=meta>the replays of the first {MAX_REPLAYS} runs are on this page; the {skipped} others are in the waypoint files</p>")

@@ -210,6 +210,19 @@ pub fn grip_agreement_line(a: &crate::sim::grip::GripAgreement) -> String {
     s
 }
 
+/// What follows a run's status when its simulation disagrees with the grip
+/// margin's prediction (`; the grip margin 1.35 predicts a hold`), else nothing.
+#[must_use]
+pub fn grip_disagreement(r: &SimSummary) -> String {
+    match (r.grip_agrees, r.grip_margin) {
+        (Some(false), Some(m)) => {
+            let predicted = if m >= crate::sim::grip::PREDICTS_HOLD { "a hold" } else { "a slip" };
+            format!("; the grip margin {m:.2} predicts {predicted}")
+        }
+        _ => String::new(),
+    }
+}
+
 /// One line per simulated run for the terminal and report.md.
 #[must_use]
 pub fn sim_comparison_table(summaries: &[SimSummary]) -> String {
@@ -236,7 +249,7 @@ pub fn sim_comparison_table(summaries: &[SimSummary]) -> String {
         let rel = r.rel_rms_tau_diff.iter().copied().fold(0.0, f64::max);
         let _ = writeln!(
             s,
-            "{:>6} {:>5} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} {:>11.2e} {:>6} {:>10.2e}  {}{}",
+            "{:>6} {:>5} {:>10.2e} {:>10.2e} {:>10.2e} {:>10.2e} {:>11.2e} {:>6} {:>10}  {}{}{}",
             r.task,
             r.grasp,
             r.max_tracking_error,
@@ -245,8 +258,10 @@ pub fn sim_comparison_table(summaries: &[SimSummary]) -> String {
             max_dtau,
             rel,
             r.saturation_steps,
-            r.replay_max,
+            // A friction grasp has no replay check (the pads' forces act on the arm).
+            if r.replay_max.is_finite() { format!("{:.2e}", r.replay_max) } else { "-".into() },
             sim_status_line(r),
+            grip_disagreement(r),
             label_suffix(r.grasp, &r.label)
         );
     }

@@ -116,7 +116,8 @@ impl Timing {
 #[serde(deny_unknown_fields)]
 struct RobotFile {
     urdf: String,
-    /// A label; for Baxter, `left` or `right` also names the default tool frame `<arm>_gripper`.
+    /// A label (it names the Foxglove layout: `record::layout::layout_name`); for Baxter,
+    /// `left` or `right` also names the default tool frame `<arm>_gripper`.
     arm: Option<String>,
     base_frame: Option<String>,
     tool_frame: Option<String>,
@@ -283,7 +284,8 @@ pub struct Scene {
     pub description: String,
     /// The URDF path as written (relative to the scene's directory).
     pub urdf: String,
-    /// A label for the arm (Baxter: `left` or `right`), if given.
+    /// A label for the arm (Baxter: `left` or `right`), if given; it names the
+    /// recordings' layout when it says more than the URDF's robot name.
     pub arm: Option<String>,
     /// The chain's base link (`None`: the URDF's root link).
     pub base_frame: Option<String>,

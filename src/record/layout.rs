@@ -4,6 +4,11 @@
 //! joint, in three panels; the tracking error; a friction grasp's slip and pad
 //! forces; the phase events. Generated from
 //! the robot's own joint names, so it fits any serial arm.
+//!
+//! A layout depends on the robot's name and its joints' labels only (nothing
+//! of the scene: the grid is locked to the recordings' `table_top` frame), and
+//! [`layout_name`] names it after what it depends on, so that two robots'
+//! layouts never share a file name and two scenes of one robot share one file.
 
 use serde_json::{json, Value};
 
@@ -15,13 +20,7 @@ const COLOURS: [&str; 10] =
 /// underscore (Baxter's `left_s0` -> `s0`, the Panda's `panda_joint1` -> `joint1`).
 #[must_use]
 pub fn joint_labels(joints: &[&str]) -> Vec<String> {
-    let first = joints.first().copied().unwrap_or("");
-    let mut cut = 0;
-    for (i, c) in first.char_indices() {
-        if c == '_' && joints.iter().all(|j| j.len() > i + 1 && j[..=i] == first[..=i]) {
-            cut = i + 1;
-        }
-    }
+    let cut = shared_prefix(joints).len();
     joints.iter().map(|j| j[cut..].to_string()).collect()
 }
 
@@ -39,10 +38,49 @@ fn plot(title: &str, paths: Vec<Value>) -> Value {
     json!({ "title": title, "paths": paths, "showLegend": true, "xAxisVal": "timestamp" })
 }
 
-/// The layout for `robot` with `joints` (in the recording's order), the grid at
-/// height `table_top` and the camera on `target` (base frame, m).
+/// The prefix that all of `joints` share up to an underscore (`left_` for
+/// Baxter's left arm, `panda_` for the Panda; empty when there is none).
+fn shared_prefix<'a>(joints: &[&'a str]) -> &'a str {
+    let first = joints.first().copied().unwrap_or("");
+    let mut cut = 0;
+    for (i, c) in first.char_indices() {
+        if c == '_' && joints.iter().all(|j| j.len() > i + 1 && j[..=i] == first[..=i]) {
+            cut = i + 1;
+        }
+    }
+    &first[..cut]
+}
+
+/// The file stem of the layout for recordings of the robot named `robot` in its
+/// URDF, labelled `label` by the scene (`[robot] arm`), with `joints`: the
+/// URDF's robot name, then `_<label>` when a label is given that says more
+/// than the name or the joints' shared prefix already do (the Panda's `panda`,
+/// Baxter's `left` and `right` add nothing: both arms' layouts are the same
+/// file, since the joints' labels drop the prefix). So robots whose URDFs
+/// share a robot name (UFactory's xArm 5, 6 and 7 are all `UF_ROBOT`) are kept
+/// apart by their scenes' labels. Characters other than ASCII letters, digits,
+/// `-`, `_` and `.` become `_`.
 #[must_use]
-pub fn foxglove_layout(robot: &str, joints: &[&str], table_top: f64, target: [f64; 3]) -> Value {
+pub fn layout_name(robot: &str, label: Option<&str>, joints: &[&str]) -> String {
+    let prefix = shared_prefix(joints);
+    let redundant = |l: &str| l.is_empty() || l == robot || prefix.strip_suffix('_') == Some(l);
+    let name = match label {
+        Some(l) if !redundant(l) => format!("{robot}_{l}"),
+        _ => robot.to_string(),
+    };
+    let name: String =
+        name.chars().map(|c| if c.is_ascii_alphanumeric() || "-_.".contains(c) { c } else { '_' }).collect();
+    if name.is_empty() || name.starts_with('.') {
+        format!("robot{name}")
+    } else {
+        name
+    }
+}
+
+/// The layout for `robot` with `joints` (in the recording's order): the grid
+/// on the `table_top` frame, the camera on a point 0.4 m in front of the base.
+#[must_use]
+pub fn foxglove_layout(robot: &str, joints: &[&str]) -> Value {
     let labels = joint_labels(joints);
     let mut configs = serde_json::Map::new();
     configs.insert(
@@ -56,8 +94,8 @@ pub fn foxglove_layout(robot: &str, joints: &[&str], table_top: f64, target: [f6
             "layers": {
                 "grid": {
                     "layerId": "foxglove.Grid", "instanceId": "grid", "label": "Grid", "visible": true,
-                    "frameLocked": true, "frameId": "world", "size": 4, "divisions": 40, "lineWidth": 1,
-                    "color": "#80808060", "position": [0, 0, table_top], "rotation": [0, 0, 0], "order": 1
+                    "frameLocked": true, "frameId": "table_top", "size": 4, "divisions": 40, "lineWidth": 1,
+                    "color": "#80808060", "position": [0, 0, 0], "rotation": [0, 0, 0], "order": 1
                 },
                 "robot": {
                     "layerId": "foxglove.Urdf", "instanceId": "robot",
@@ -68,7 +106,7 @@ pub fn foxglove_layout(robot: &str, joints: &[&str], table_top: f64, target: [f6
                 }
             },
             "cameraState": {
-                "perspective": true, "distance": 2.4, "phi": 55, "thetaOffset": 200, "targetOffset": target,
+                "perspective": true, "distance": 2.6, "phi": 55, "thetaOffset": 200, "targetOffset": [0.4, 0, 0],
                 "target": [0, 0, 0], "targetOrientation": [0, 0, 0, 1], "fovy": 45, "near": 0.01, "far": 100
             }
         }),

@@ -296,11 +296,18 @@ fn cube(size: &nalgebra::Vector3<f64>, colour: Color) -> CubePrimitive {
 
 /// The Foxglove layout for recordings of `chain` (of the robot `tree`), as
 /// pretty JSON: see [`layout::foxglove_layout`]. Written beside the recordings
-/// as `<robot>.layout.json`.
+/// as [`layout_file`].
 #[must_use]
-pub fn layout_json(tree: &RobotTree, chain: &Chain, table_top: f64, target: [f64; 3]) -> String {
-    let value = layout::foxglove_layout(&tree.name, &chain.joint_names(), table_top, target);
+pub fn layout_json(tree: &RobotTree, chain: &Chain) -> String {
+    let value = layout::foxglove_layout(&tree.name, &chain.joint_names());
     serde_json::to_string_pretty(&value).unwrap_or_default() + "\n"
+}
+
+/// The file name of [`layout_json`]'s layout, `<name>.layout.json`, where
+/// `label` is the scene's `[robot] arm`: see [`layout::layout_name`].
+#[must_use]
+pub fn layout_file(tree: &RobotTree, chain: &Chain, label: Option<&str>) -> String {
+    format!("{}.layout.json", layout::layout_name(&tree.name, label, &chain.joint_names()))
 }
 
 /// Write `run` as an MCAP file at `path` (via [`crate::output::tmp_path`], renamed when complete).
@@ -691,7 +698,8 @@ fn log_joints(ch: &Channels, names: &[&str], step: &crate::sim::StepLog) {
     ch.tracking.log_with_time(&TrackingError { error, max_abs }, ns(t));
 }
 
-/// `/tf` at `step`: `world` to the base, object and table, then `steps` (the
+/// `/tf` at `step`: `world` to the base, object and table (the table's centre;
+/// `table_top` the centre of its top face, where the layout's grid lies), then `steps` (the
 /// tree re-rooted at the base link, so that every frame has one parent and
 /// reaches `world` for any base link; above it, the joints inverted).
 fn log_tf(ch: &Channels, inputs: &RecordingInputs, steps: &[(TreeStep, Option<usize>)], step: &crate::sim::StepLog) {
@@ -703,6 +711,7 @@ fn log_tf(ch: &Channels, inputs: &RecordingInputs, steps: &[(TreeStep, Option<us
         transform(t, "world", &inputs.chain.base_link, &Pose::identity()),
         transform(t, "world", "object", &step.base_from_object),
         transform(t, "world", "table", &table_pose),
+        transform(t, "table", "table_top", &Pose::translation(0.0, 0.0, 0.5 * inputs.table_size.z)),
     ];
     for (st, qi) in steps {
         let j = &tree.joints[st.joint];

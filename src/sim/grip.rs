@@ -298,30 +298,40 @@ pub struct GripAgreement {
 }
 
 impl GripAgreement {
+    /// Whether the run `s` of grip margin `margin` is comparable and, if so,
+    /// whether its simulation agrees with the prediction: `None` when the
+    /// margin predicts nothing (`PREDICTS_SLIP`..`PREDICTS_HOLD`) or the run
+    /// saturated, diverged or never ran.
+    #[must_use]
+    pub fn verdict(margin: f64, s: &crate::sim::SimSummary) -> Option<bool> {
+        use crate::sim::SimStatus;
+        let held = match s.status {
+            _ if s.saturation_steps > 0 => return None,
+            SimStatus::Ok | SimStatus::Misplaced { .. } => true,
+            SimStatus::Slipped { .. } | SimStatus::Dropped { .. } => false,
+            _ => return None,
+        };
+        let predicted = if margin >= PREDICTS_HOLD {
+            true
+        } else if margin < PREDICTS_SLIP {
+            false
+        } else {
+            return None;
+        };
+        Some(held == predicted)
+    }
+
     /// Compare `(grip margin, simulated run)` pairs; `None` when no run is a friction grasp with a margin.
     pub fn of<'a>(runs: impl IntoIterator<Item = (Option<f64>, &'a crate::sim::SimSummary)>) -> Option<Self> {
         use crate::planning::GraspModel;
-        use crate::sim::SimStatus;
         let mut out = GripAgreement::default();
         let mut any = false;
         for (margin, s) in runs {
             let Some(margin) = margin.filter(|_| s.grasp_model == GraspModel::Friction) else { continue };
             any = true;
-            let held = match s.status {
-                _ if s.saturation_steps > 0 => continue,
-                SimStatus::Ok | SimStatus::Misplaced { .. } => true,
-                SimStatus::Slipped { .. } | SimStatus::Dropped { .. } => false,
-                _ => continue,
-            };
-            let predicted = if margin >= PREDICTS_HOLD {
-                true
-            } else if margin < PREDICTS_SLIP {
-                false
-            } else {
-                continue;
-            };
+            let Some(agrees) = Self::verdict(margin, s) else { continue };
             out.comparable += 1;
-            if held == predicted {
+            if agrees {
                 out.agree += 1;
             } else {
                 out.disagreements.push((margin, s.clone()));

@@ -195,9 +195,24 @@ pub struct SimSummary {
     pub max_slip_mm: Option<f64>,
     /// Friction grasp: largest rotation of the object in the hand during the task (deg).
     pub max_slip_deg: Option<f64>,
+    /// Friction grasp: the analytic grip margin of the run, when the study
+    /// computed it ([`SimSummary::compare_grip`]).
+    #[serde(default)]
+    pub grip_margin: Option<f64>,
+    /// Friction grasp: whether the simulated hold or slip is what the grip
+    /// margin predicts (`None`: not comparable, see [`crate::sim::GripAgreement`]).
+    #[serde(default)]
+    pub grip_agrees: Option<bool>,
 }
 
 impl SimSummary {
+    /// Set the run's analytic grip margin (a friction grasp's; other runs keep
+    /// `None`) and whether the simulation agrees with its prediction.
+    pub fn compare_grip(&mut self, margin: Option<f64>) {
+        self.grip_margin = margin.filter(|_| self.grasp_model == GraspModel::Friction);
+        self.grip_agrees = self.grip_margin.and_then(|m| crate::sim::GripAgreement::verdict(m, self));
+    }
+
     /// Whether the simulation ran at all (an `ik_failed` run, or one interrupted
     /// before it started, has no values: the reports leave them empty, not 0).
     #[must_use]
@@ -267,6 +282,8 @@ pub fn simulate_run(setup: &Setup, task: &Task, grasp: &Grasp, opts: &SimOptions
         grasp_model: setup.scene.gripper.model,
         max_slip_mm: None,
         max_slip_deg: None,
+        grip_margin: None,
+        grip_agrees: None,
     };
     if interrupt::requested() {
         summary.status = SimStatus::Interrupted;

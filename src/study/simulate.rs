@@ -117,11 +117,16 @@ impl Study for Simulation {
         if analytic.status == RunStatus::Interrupted || simulated.summary.status == SimStatus::Interrupted {
             return Err(Interrupted(self.stopped(None)).into());
         }
-        let simulated = [simulated];
+        let mut simulated = [simulated];
+        simulated[0].summary.compare_grip(analytic.metrics.as_ref().and_then(|m| m.grip_margin));
         write_layout(&self.base.inputs, &simulated, out)?;
         let [simulated] = simulated;
         let stem = self.base.inputs.stem(&self.base.inputs.tasks[0].name, &self.base.inputs.grasps[0]);
         let mut text = markdown::sim_comparison_table(std::slice::from_ref(&simulated.summary));
+        if let Some(a) = crate::sim::GripAgreement::of([(simulated.summary.grip_margin, &simulated.summary)]) {
+            text.push_str(&markdown::grip_agreement_line(&a));
+            text.push('\n');
+        }
         if self.base.request.outputs.step_logs {
             text.push_str(&format!("wrote {}\n", out.join("sim").join(format!("{stem}.csv")).display()));
         }
@@ -175,10 +180,18 @@ pub(crate) fn simulate_all(
 /// The Foxglove layout for the robot's joints, beside its recordings, when any was written.
 pub(crate) fn write_layout(inputs: &Inputs, simulated: &[Simulated], out: &Path) -> StudyResult<()> {
     if simulated.iter().any(|s| s.recorded) {
-        let (setup, scene) = (&inputs.setup, &inputs.setup.scene);
-        let target: [f64; 3] = scene.object.base_from_object.translation.vector.into();
-        let layout = crate::record::layout_json(&setup.tree, &setup.chain, scene.table.top(), target);
-        write_bytes(&out.join(format!("{}.layout.json", setup.tree.name)), layout.as_bytes())?;
+        let setup = &inputs.setup;
+        let path = out.join(crate::record::layout_file(&setup.tree, &setup.chain, setup.scene.arm.as_deref()));
+        let layout = crate::record::layout_json(&setup.tree, &setup.chain);
+        // A robot of the same URDF name with other joints and no label (or an older postgrasp) wrote another layout here.
+        if std::fs::read(&path).is_ok_and(|old| old != layout.as_bytes()) {
+            eprintln!(
+                "postgrasp: warning: {} held another layout (of another robot named '{}', or from an older postgrasp); replaced: scenes of robots that share a URDF name keep their layouts apart by `[robot] arm` labels",
+                path.display(),
+                setup.tree.name
+            );
+        }
+        write_bytes(&path, layout.as_bytes())?;
     }
     Ok(())
 }

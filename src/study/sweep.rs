@@ -177,25 +177,27 @@ impl Study for Sweep {
     /// The summaries, report, figures and layout from every run (in pair order).
     fn finish(&self, units: Vec<SweepUnit>, out: &Path, console: &Console) -> StudyResult<()> {
         let inputs = &self.base.inputs;
-        let (runs, simulated): (Vec<RunResult>, Vec<Simulated>) =
+        let (runs, mut simulated): (Vec<RunResult>, Vec<Simulated>) =
             units.into_iter().map(|u| (u.run, u.simulated)).unzip();
         write_layout(inputs, &simulated, out)?;
         let outcomes = outcomes(inputs, runs, Norm::Integral);
-        let summaries: Vec<&SimSummary> = simulated.iter().map(|s| &s.summary).collect();
-        let interrupted = any_interrupted(&outcomes) || summaries.iter().any(|s| s.status == SimStatus::Interrupted);
-        let figures = write_evaluation(inputs, &outcomes, Norm::Integral, out, interrupted)?;
-        let mut md = markdown::evaluation_report(inputs, &outcomes, Norm::Integral, interrupted);
-        md.push_str(&write_simulation_report(inputs, &simulated, out)?);
         let margins: std::collections::HashMap<(&str, usize), Option<f64>> = outcomes
             .iter()
             .flat_map(|o| {
                 o.runs.iter().map(|r| ((r.task.as_str(), r.grasp), r.metrics.as_ref().and_then(|m| m.grip_margin)))
             })
             .collect();
-        let agreement = crate::sim::grip::GripAgreement::of(
-            summaries.iter().map(|&s| (margins.get(&(s.task.as_str(), s.grasp)).copied().flatten(), s)),
-        )
-        .map(|a| markdown::grip_agreement_line(&a));
+        for s in &mut simulated {
+            let margin = margins.get(&(s.summary.task.as_str(), s.summary.grasp)).copied().flatten();
+            s.summary.compare_grip(margin);
+        }
+        let summaries: Vec<&SimSummary> = simulated.iter().map(|s| &s.summary).collect();
+        let interrupted = any_interrupted(&outcomes) || summaries.iter().any(|s| s.status == SimStatus::Interrupted);
+        let figures = write_evaluation(inputs, &outcomes, Norm::Integral, out, interrupted)?;
+        let mut md = markdown::evaluation_report(inputs, &outcomes, Norm::Integral, interrupted);
+        md.push_str(&write_simulation_report(inputs, &simulated, out)?);
+        let agreement = crate::sim::grip::GripAgreement::of(summaries.iter().map(|&s| (s.grip_margin, s)))
+            .map(|a| markdown::grip_agreement_line(&a));
         if let Some(line) = &agreement {
             md.push_str(&format!("\n{line}\n"));
         }
