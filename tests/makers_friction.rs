@@ -6,7 +6,8 @@
 //! UR5's last link made 0.15 kg with a small cylinder's inertia, no hand mass),
 //! and the xArm7 as published, whose last link weighs 0.17 kg, with a TCP
 //! 0.172 m beyond its flange and no hand mass (where one Gauss-Seidel sweep per
-//! solver iteration dropped every friction run: docs/simulation.md).
+//! solver iteration dropped every friction run: docs/simulation.md); and
+//! Baxter's fingers on the shipped can, mug and bottle (curved contacts).
 
 mod common;
 
@@ -31,6 +32,13 @@ fn ur5_with_hand(t: String, force: f64) -> String {
 /// Every run of the three tasks: the prediction against the simulation, counted
 /// here (not by the report's code, which is checked against these counts).
 fn check(name: &str, scene: &std::path::Path) {
+    let (agree, comparable, held, lost) = counts(name, scene);
+    assert!(held >= 3 && lost >= 3, "{name}: {held} held, {lost} lost");
+    assert!(agree * 10 >= comparable * 9, "{name}: {agree} of {comparable} agree");
+}
+
+/// [`check`]'s counts: (agree, comparable, held, lost).
+fn counts(name: &str, scene: &std::path::Path) -> (usize, usize, usize, usize) {
     let s = Setup::new(Scene::from_file(scene).unwrap(), None).unwrap();
     let tasks = paper_tasks();
     let pairs: Vec<(usize, usize)> = (0..3).flat_map(|t| (0..s.scene.grasps.len()).map(move |g| (t, g))).collect();
@@ -67,10 +75,9 @@ fn check(name: &str, scene: &std::path::Path) {
         }
     }
     eprintln!("{name}: {agree} of {comparable} agree ({held} held, {lost} lost); {disagreements:?}");
-    assert!(held >= 3 && lost >= 3, "{name}: {held} held, {lost} lost");
-    assert!(agree * 10 >= comparable * 9, "{name}: {agree} of {comparable} agree; {disagreements:?}");
     let report = GripAgreement::of(runs.iter().map(|(m, r)| (Some(*m), r))).unwrap();
     assert_eq!((report.agree, report.comparable, report.disagreements.len()), (agree, comparable, disagreements.len()));
+    (agree, comparable, held, lost)
 }
 
 #[test]
@@ -123,4 +130,55 @@ fn the_grip_margin_predicts_the_xarm7_as_published() {
     let tool_body = &s.chain.bodies[s.tool_body];
     assert!((tool_body.inertia.mass - 0.17).abs() < 1e-12, "the last body weighs {} kg", tool_body.inertia.mass);
     check("xArm7", &scene);
+}
+
+/// The shipped can (a cylinder: line contacts), mug and bottle (meshes:
+/// contacts on their facets) held by Baxter's fingers by friction, the grip
+/// margin's contact taken from the real geometry (`Setup::pad_patch`), at two
+/// squeeze forces close to what the model says the grasps need: 1.25 times the
+/// most any run needs (every margin at least 1.25: held) and 0.75 times the
+/// least (every margin at most 0.75: lost). The prediction against the
+/// simulation as for the makers' arms, over both forces.
+fn curved(name: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let at = |force: f64| {
+        rewritten_scene(dir.path(), &format!("{name}.toml"), None, |t| {
+            assert!(t.contains("\nforce = 20.0 "), "{name}: the scene's squeeze force");
+            t.replace("\nforce = 20.0 ", &format!("\nmodel = \"friction\"\nforce = {force:?} "))
+        })
+    };
+    let s = Setup::new(Scene::from_file(&at(20.0)).unwrap(), None).unwrap();
+    let tasks = paper_tasks();
+    let needed: Vec<f64> = tasks
+        .iter()
+        .flat_map(|t| s.scene.grasps.iter().map(move |g| (t, g)))
+        .map(|(t, g)| evaluate_run(&s, t, g).unwrap().metrics.unwrap().grip_force_max.unwrap())
+        .collect();
+    let (least, most) = needed.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+    let (mut agree, mut comparable, mut held, mut lost) = (0, 0, 0, 0);
+    for force in [1.25 * most, 0.75 * least] {
+        let c = counts(&format!("{name} at {force:.2} N"), &at(force));
+        agree += c.0;
+        comparable += c.1;
+        held += c.2;
+        lost += c.3;
+    }
+    eprintln!("{name}: {agree} of {comparable} agree ({held} held, {lost} lost; needed {least:.2}..{most:.2} N)");
+    assert!(held >= 3 && lost >= 3, "{name}: {held} held, {lost} lost");
+    assert!(agree * 10 >= comparable * 9, "{name}: {agree} of {comparable} agree");
+}
+
+#[test]
+fn the_grip_margin_predicts_the_can() {
+    curved("can");
+}
+
+#[test]
+fn the_grip_margin_predicts_the_mug() {
+    curved("mug");
+}
+
+#[test]
+fn the_grip_margin_predicts_the_bottle() {
+    curved("bottle");
 }

@@ -233,6 +233,9 @@ fn selection_on_hand_made_numbers() {
     assert_eq!((s.best_tov, s.best_tme, s.best_tem), (Some(3), Some(3), Some(3)));
     let s = select(&[3, 7], &[Some(v3([1.0, 2.0, 3.0])), Some(v3([1.0, 2.0, 3.0]))]);
     assert_eq!((s.best_tov, s.best_tme, s.best_tem), (Some(3), Some(3), Some(3)));
+    // An objective that is 0 for every grasp (TOV at a singular pose) normalises to 0, not 0/0.
+    let s = select(&[1, 2], &[Some(v3([0.0, 1.0, 2.0])), Some(v3([0.0, 2.0, 1.0]))]);
+    assert_eq!((paper3(s.normalised[0]), paper3(s.normalised[1])), (Some([0.0, 0.5, 1.0]), Some([0.0, 1.0, 0.5])));
     let s = select(&[1], &[None]);
     assert_eq!(s.best_tov, None);
     assert!(s.verdict.contains("no grasp"));

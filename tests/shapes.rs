@@ -8,11 +8,12 @@ mod common;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
-use nalgebra::{Matrix3, Rotation3, Vector3};
+use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
 use postgrasp::engine::solid::volume_properties;
 use postgrasp::model::{Solid, TriMesh};
 use postgrasp::pipeline::{evaluate_run, Setup};
-use postgrasp::planning::Scene;
+use postgrasp::planning::{Grasp, Scene};
+use postgrasp::spatial::Pose;
 
 fn rel(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
     (a - b).norm() / b.norm()
@@ -216,17 +217,21 @@ fn scene_with(dir: &Path, object: &str, grasps: &str) -> PathBuf {
 const PAPER_GRASPS_AS_LINE: &str = "count = 10\nfirst = [0.0, -0.22, 0.05]\nlast = [0.0, 0.22, 0.05]\n\
     rpy = [3.141592653589793, 0.0, 1.5707963267948966]\npregrasp_height = 0.15";
 
+/// The paper's scene with its box given as a 12-triangle OBJ file written into `dir`.
+fn paper_box_as_mesh(dir: &Path) -> Setup {
+    let (p, t) = box_mesh([0.15, 0.5, 0.2]);
+    write_obj(&dir.join("cuboid.obj"), &p, &t);
+    let object = "shape = \"mesh\"\nmesh = \"cuboid.obj\"\nmass = 0.4\nposition = [0.68, 0.46, -0.10]";
+    Setup::new(Scene::from_file(&scene_with(dir, object, PAPER_GRASPS_AS_LINE)).unwrap(), None).unwrap()
+}
+
 /// The paper's box given as a 12-triangle OBJ file (its inertia from the mesh
 /// by parry3d, the box's by the closed form) gives the paper scene's metrics
 /// for all 30 runs to 1e-9 relative.
 #[test]
 fn a_box_as_a_mesh_gives_the_box_s_metrics() {
     let dir = tempfile::tempdir().unwrap();
-    let (p, t) = box_mesh([0.15, 0.5, 0.2]);
-    write_obj(&dir.path().join("cuboid.obj"), &p, &t);
-    let object = "shape = \"mesh\"\nmesh = \"cuboid.obj\"\nmass = 0.4\nposition = [0.68, 0.46, -0.10]";
-    let scene = scene_with(dir.path(), object, PAPER_GRASPS_AS_LINE);
-    let mesh_setup = Setup::new(Scene::from_file(&scene).unwrap(), None).unwrap();
+    let mesh_setup = paper_box_as_mesh(dir.path());
     let box_setup = common::paper_setup(None);
     assert!(rel(&mesh_setup.scene.object.inertia_com, &box_setup.scene.object.inertia_com) < 1e-12);
     let mut worst = 0.0f64;
@@ -243,10 +248,108 @@ fn a_box_as_a_mesh_gives_the_box_s_metrics() {
     assert!(worst < 1e-9, "largest relative difference {worst:e}");
 }
 
+/// The pads' contact from the real geometry (`Setup::pad_patch`: lines along
+/// the closing axis over the pads, edges by bisection) against closed forms.
+/// On the paper's box given as a 12-triangle mesh, the box's own patch (the
+/// pads' overlap with its faces by slab intersection), at the paper's grasps
+/// and at grasps whose pads overhang the box's end and top, to 1e-9 m; on a
+/// standing cylinder grasped from above, a line along its side of the pads'
+/// length on it, across it no wider than the band within 1 µm of the pad
+/// (2 √(2 r · 1 µm)); on a lying one, a line of the finger's width along its
+/// axis; on a sphere, a point (that band both ways). The width between the pads
+/// is the solid's (2 r) in each case.
+#[test]
+fn the_pads_contact_is_a_face_a_line_or_a_point_as_the_geometry_says() {
+    let dir = tempfile::tempdir().unwrap();
+    let mesh_setup = paper_box_as_mesh(dir.path());
+    let box_setup = common::paper_setup(None);
+    let turn = Rotation3::from_euler_angles(PI, 0.0, PI / 2.0);
+    let mut grasps: Vec<Grasp> = box_setup.scene.grasps.clone();
+    // Pads past the box's end (y = 0.24 + 0.021 > 0.25) and deep enough that they end above its top.
+    for (k, at) in [[0.0, 0.24, 0.05], [0.0, -0.245, 0.09], [0.0, 0.1, -0.02]].iter().enumerate() {
+        let pose = Pose::from_parts(Translation3::new(at[0], at[1], at[2]), turn);
+        grasps.push(Grasp::new(20 + k, format!("edge {k}"), pose, 0.15));
+    }
+    for g in &grasps {
+        let want = box_setup.pad_patch(g).unwrap();
+        let got = mesh_setup.pad_patch(g).unwrap();
+        let d = [got.width - want.width, got.side_x - want.side_x, got.side_z - want.side_z];
+        assert!(d.iter().all(|x| x.abs() < 1e-9), "{}: {got:?} vs the box's {want:?}", g.label);
+        assert!((got.centre - want.centre).norm() < 1e-9, "{}: {got:?} vs the box's {want:?}", g.label);
+    }
+    assert!(grasps.iter().any(|g| box_setup.pad_patch(g).unwrap().side_x < 0.042 - 1e-3), "a pad overhangs the end");
+    // The can (r = 0.033 m, 0.122 m long) from above at its grasps: a line along the pads' length on it.
+    let can = Setup::new(Scene::from_file(&common::repo("scenes/can.toml")).unwrap(), None).unwrap();
+    let (r, half) = (0.033, 0.061);
+    let band = |radius: f64| 2.0 * (2.0 * radius * 1e-6f64).sqrt();
+    let g = &can.scene.gripper;
+    for grasp in &can.scene.grasps {
+        let depth = grasp.object_from_grasp.translation.z;
+        let p = can.pad_patch(grasp).unwrap();
+        // Tool z runs down the can: its top at -(half - depth), the pads from tip - length to tip.
+        let (z0, z1) = ((g.finger_tip - g.finger[2]).max(-(half - depth)), g.finger_tip.min(half + depth));
+        assert!((p.width - 2.0 * r).abs() < 1e-9 && (p.side_z - (z1 - z0)).abs() < 1e-9, "{p:?}");
+        assert!(p.side_x <= band(r) * 1.01 && p.side_x > 0.0, "{p:?}: wider than a line");
+        assert!((p.centre - Vector3::new(0.0, 0.0, (z0 + z1) / 2.0)).norm() < 1e-7, "{p:?}");
+    }
+    // Lying: tool x along the can's axis, 0.02 m off its middle; the pads' whole width on it.
+    let lying = Rotation3::from_matrix_unchecked(Matrix3::new(0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 1.0, 0.0, 0.0));
+    let grasp = Grasp::new(1, "lying".into(), Pose::from_parts(Translation3::new(0.0, 0.0, 0.02), lying), 0.15);
+    let p = can.pad_patch(&grasp).unwrap();
+    assert!((p.width - 2.0 * r).abs() < 1e-9 && (p.side_x - g.finger[0]).abs() < 1e-9, "{p:?}");
+    assert!(p.side_z <= band(r) * 1.01 && p.centre.norm() < 1e-7, "{p:?}");
+    // A sphere of radius 0.04 m: a point.
+    let ball = "shape = \"sphere\"\nradius = 0.04\nmass = 0.3\nposition = [0.68, 0.46, -0.16]";
+    let sphere = Setup::new(
+        Scene::from_file(&scene_with(
+            dir.path(),
+            ball,
+            "count = 1\nfirst = [0.0, 0.0, 0.0]\nlast = [0.0, 0.0, 0.0]\nrpy = [3.141592653589793, 0.0, 1.5707963267948966]\npregrasp_height = 0.15",
+        ))
+        .unwrap(),
+        None,
+    )
+    .unwrap();
+    let p = sphere.pad_patch(&sphere.scene.grasps[0]).unwrap();
+    assert!((p.width - 0.08).abs() < 1e-9 && p.side_x <= band(0.04) * 1.01 && p.side_z <= band(0.04) * 1.01, "{p:?}");
+}
+
+/// The grip model on a cylinder at rest against closed forms: the can standing,
+/// grasped from above, carries its weight by friction alone, F = m g / (2 μ);
+/// lying, grasped 0.02 m off its middle with tool x along its axis, its weight
+/// also twists it about the closing axis, F = √((m g / 2)² + (m g d / (2 ρ))²) / μ
+/// with ρ half the line contact's length (the finger's width, 0.042 m).
+#[test]
+fn the_grip_model_on_a_cylinder_is_the_closed_form() {
+    let can = Setup::new(Scene::from_file(&common::repo("scenes/can.toml")).unwrap(), None).unwrap();
+    let (m, mu, g) = (can.scene.object.mass, can.scene.gripper.friction.unwrap(), 9.81);
+    assert!((can.chain.gravity.norm() - g).abs() < 1e-12);
+    let still = postgrasp::metrics::ObjectMotion {
+        acceleration: Vector3::zeros(),
+        angular_velocity: Vector3::zeros(),
+        angular_acceleration: Vector3::zeros(),
+    };
+    for grasp in &can.scene.grasps {
+        let need = can.grip_model(grasp).unwrap().required(&can.scene.object.base_from_object, &still);
+        let want = m * g / (2.0 * mu);
+        assert!((need - want).abs() < 1e-9 * want, "{}: {need} vs {want}", grasp.label);
+    }
+    let d = 0.02;
+    let lying = Rotation3::from_matrix_unchecked(Matrix3::new(0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 1.0, 0.0, 0.0));
+    let grasp = Grasp::new(1, "lying".into(), Pose::from_parts(Translation3::new(0.0, 0.0, d), lying), 0.15);
+    // The can on its side: object z along base x, so the tool's z (object x) points down.
+    let base_from_object =
+        Pose::from_parts(Translation3::new(0.6, 0.3, -0.167), Rotation3::from_euler_angles(0.0, PI / 2.0, 0.0));
+    let need = can.grip_model(&grasp).unwrap().required(&base_from_object, &still);
+    let rho = can.scene.gripper.finger[0] / 2.0;
+    let want = ((m * g / 2.0).powi(2) + (m * g * d / (2.0 * rho)).powi(2)).sqrt() / mu;
+    assert!((need - want).abs() < 1e-4 * want, "{need} vs {want}");
+}
+
 /// A can stands on the table (its lowest rim on the top, its CoM above its
 /// base), is evaluated and simulated with a welded grasp, and rests without
 /// moving before it is grasped; a scene that lays it off its base or floats it
-/// is refused, and so is the grip objective (flat pads on flat faces so far).
+/// is refused; `pareto` compares its grasps by the grip objective.
 #[test]
 fn a_cylinder_stands_is_evaluated_and_simulated() {
     let dir = tempfile::tempdir().unwrap();
@@ -289,18 +392,22 @@ fn a_cylinder_stands_is_evaluated_and_simulated() {
         let e = Scene::from_file(&bad).err().unwrap().to_string();
         assert!(e.contains(&says), "{e}");
     }
-    // The grip model takes flat faces so far: it says so.
+    // The grip objective takes the cylinder (its line contacts) once the gripper gives a force and friction.
+    let text = std::fs::read_to_string(&scene).unwrap();
+    let gripping = dir.path().join("gripping.toml");
+    std::fs::write(&gripping, text.replace("[gripper]", "[gripper]\nforce = 20.0\nfriction = 0.4")).unwrap();
+    let out = dir.path().join("out");
     let o = common::bin()
-        .args(["pareto", "--task", "tasks/task1.toml", "--objectives", "tov,grip", "--scene"])
-        .arg(&scene)
+        .args(["pareto", "--task", "tasks/task1.toml", "--objectives", "tov,grip", "--quiet", "--scene"])
+        .arg(&gripping)
         .arg("--out")
-        .arg(dir.path().join("out"))
+        .arg(&out)
         .output()
         .unwrap();
-    assert_eq!(o.status.code(), Some(2));
-    let e = String::from_utf8_lossy(&o.stderr);
-    assert!(e.contains("grip model") && e.contains("cylinder"), "{e}");
-    assert!(!dir.path().join("out").exists());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report/pareto_task1.json")).unwrap()).unwrap();
+    assert!(report["feasible_count"].as_u64().unwrap() >= 1, "{report}");
 }
 
 /// The recordings draw the object as its shape: the shipped can as a
@@ -358,11 +465,7 @@ fn recordings_show_the_object_s_shape() {
 #[test]
 fn a_box_as_a_mesh_has_the_box_s_dense_candidates() {
     let dir = tempfile::tempdir().unwrap();
-    let (p, t) = box_mesh([0.15, 0.5, 0.2]);
-    write_obj(&dir.path().join("cuboid.obj"), &p, &t);
-    let object = "shape = \"mesh\"\nmesh = \"cuboid.obj\"\nmass = 0.4\nposition = [0.68, 0.46, -0.10]";
-    let mesh_setup =
-        Setup::new(Scene::from_file(&scene_with(dir.path(), object, PAPER_GRASPS_AS_LINE)).unwrap(), None).unwrap();
+    let mesh_setup = paper_box_as_mesh(dir.path());
     let box_setup = common::paper_setup(None);
     let (a, b) = (mesh_setup.scene.dense_grasps(), box_setup.scene.dense_grasps());
     assert_eq!(a.len(), b.len());

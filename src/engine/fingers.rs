@@ -110,7 +110,7 @@ impl SimWorld {
                 .density(0.0)
                 .friction(spec.friction)
                 .friction_combine_rule(CoefficientCombineRule::Min)
-                .collision_groups(InteractionGroups::new(PADS, OBJECT, InteractionTestMode::And))
+                .collision_groups(InteractionGroups::new(PADS, Group::NONE, InteractionTestMode::And))
                 .solver_groups(InteractionGroups::new(PADS, OBJECT, InteractionTestMode::And))
                 .build();
             let collider = self.world.colliders.insert_with_parent(c, h, &mut self.world.bodies);
@@ -121,6 +121,18 @@ impl SimWorld {
         self.for_each_finger_joint(|joint| joint.apply_displacement(&[spec.open]));
         self.sync_bodies();
         self.zero_damping();
+    }
+
+    /// Let the pads touch the object (`true`) or pass through it: they are
+    /// added passing through it, for the approach, a joint-space move that no
+    /// check keeps clear of the object (the study begins at the pre-grasp).
+    pub fn pads_touch(&mut self, on: bool) {
+        let filter = if on { OBJECT } else { Group::NONE };
+        for f in &self.fingers {
+            if let Some(c) = self.world.colliders.get_mut(f.collider) {
+                c.set_collision_groups(InteractionGroups::new(PADS, filter, InteractionTestMode::And));
+            }
+        }
     }
 
     /// Each finger's coordinate (m) and its rate (m/s): `[(d₊, ḋ₊), (d₋, ḋ₋)]`.

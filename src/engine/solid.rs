@@ -130,6 +130,12 @@ pub struct SolidQuery {
     local: rapier3d_f64::math::Pose,
 }
 
+impl std::fmt::Debug for SolidQuery {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SolidQuery").field("surface", &self.surface.shape_type()).finish_non_exhaustive()
+    }
+}
+
 /// At most this many surface crossings along one line.
 const MAX_CROSSINGS: usize = 64;
 

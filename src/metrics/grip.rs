@@ -31,7 +31,11 @@
 //! `μ Σ λ_i ρ_i` with every `ρ_i` the half-diagonal: `r = ½ √(a² + b²)`. A
 //! uniform-pressure patch of the same rectangle would hold less torsion (its mean
 //! distance from the centre, about 0.54 of the half-diagonal for a square);
-//! [`uniform_patch_radius`] gives it for comparison.
+//! [`uniform_patch_radius`] gives it for comparison. On a curved object the
+//! contact is what the geometry gives (`Setup::pad_patch`): a cylinder touches
+//! a flat pad along a line, which rapier resolves at its two ends (`r` half its
+//! length), a sphere at a point (`r` near 0: the pads hold no torsion), a mesh
+//! at the facet or edge that faces the pad.
 
 use nalgebra::{Matrix3, Vector3};
 

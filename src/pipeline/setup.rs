@@ -38,6 +38,8 @@ pub struct Setup {
     pub q_start: Vec<f64>,
     /// The URDF as named and the digest of its text (a shard's input digests include it).
     pub urdf_digest: (String, u64),
+    /// Ray queries on the object, built on first use ([`Setup::pad_patch`] on a non-box solid).
+    object_rays: std::sync::OnceLock<std::sync::Arc<crate::engine::solid::SolidQuery>>,
 }
 
 impl Setup {
@@ -85,7 +87,17 @@ impl Setup {
             chain = chain.with_load(&hand).map_err(|e| field_err(&scene.source, "gripper.mass", e.to_string()))?;
         }
         let q_start = start_posture(&scene, &chain)?;
-        Ok(Setup { scene, tree, chain, frame, tool_name, tool_body, q_start, urdf_digest })
+        Ok(Setup {
+            scene,
+            tree,
+            chain,
+            frame,
+            tool_name,
+            tool_body,
+            q_start,
+            urdf_digest,
+            object_rays: Default::default(),
+        })
     }
 
     /// Whether gravity is on (the scene's setting or its override): read from
@@ -105,19 +117,31 @@ impl Setup {
         Payload { frame: self.tool_name.clone(), frame_from_com, mass: o.mass, inertia_com: o.inertia_com }
     }
 
+    /// Where the pads touch the object at `grasp`: on a box the overlap of the
+    /// pads with its faces (closed form), on any other solid the contact found
+    /// on its real geometry ([`crate::planning::Gripper::patch_on`]: a line
+    /// along a cylinder, a point on a sphere, a facet of a mesh).
+    #[must_use]
+    pub fn pad_patch(&self, grasp: &Grasp) -> Option<crate::planning::PadPatch> {
+        let o = &self.scene.object;
+        if o.is_box() {
+            self.scene.gripper.patch(grasp, &o.size)
+        } else {
+            let query = self.object_rays.get_or_init(|| crate::engine::solid::SolidQuery::rays_only(&o.solid).into());
+            self.scene.gripper.patch_on(grasp, query)
+        }
+    }
+
     /// The grip objective's model of `grasp`: `None` when the scene's gripper has
     /// no squeeze force or friction, or the pads would not touch the object. The
-    /// torsion radius is that of rapier's four-corner contact on the pad-object
-    /// overlap ([`crate::metrics::grip::corner_radius`]).
+    /// torsion radius is that of rapier's contact points on the pad-object
+    /// patch ([`Setup::pad_patch`]): the half-diagonal of its rectangle
+    /// ([`crate::metrics::grip::corner_radius`]; half a line contact's length).
     #[must_use]
     pub fn grip_model(&self, grasp: &Grasp) -> Option<GripProblem> {
         let (available, friction) = self.scene.gripper.grip()?;
         let o = &self.scene.object;
-        // The two-pad model takes flat faces: a box's (curved contacts: issue 27).
-        if !o.is_box() {
-            return None;
-        }
-        let patch = self.scene.gripper.patch(grasp, &o.size)?;
+        let patch = self.pad_patch(grasp)?;
         Some(GripProblem {
             contact: PadContact {
                 friction,
@@ -238,9 +262,6 @@ impl Inputs {
             scene.gripper.validate().map_err(|(field, reason)| {
                 BadInput(format!("--grasp-model {}: {}: {field}: {reason}", m.name(), scene.source))
             })?;
-        }
-        if scene.gripper.model == GraspModel::Friction {
-            scene.require_box("the friction grasp (two flat pads on flat faces)")?;
         }
         let setup = Setup::new(scene, spec.gravity)?;
         let tasks = load_tasks(&spec.tasks)?;

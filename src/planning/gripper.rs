@@ -58,6 +58,51 @@ pub struct PadPatch {
     pub centre: Vector3<f64>,
 }
 
+/// A pad touches the solid where the surface lies within this distance of the
+/// pad's plane (m): [`Gripper::patch_on`].
+pub const TOUCH: f64 = 1e-6;
+
+/// Lines along the closing axis over a pad's footprint, across its width and
+/// along its length, in [`Gripper::patch_on`].
+pub const PATCH_GRID: (usize, usize) = (9, 25);
+
+/// A line of [`Gripper::patch_on`]'s grid: its tool x and z, and where it
+/// enters the solid first and leaves it last along tool y (`None`: it misses).
+type GridLine = (f64, f64, Option<(f64, f64)>);
+
+/// Bisection steps refining each edge of a contact patch (a grid step over 2^30).
+const BISECTIONS: usize = 30;
+
+/// Golden-section steps locating a curved surface's extreme between two grid
+/// lines (the interval shrinks by 0.618 each: 1e-9 of a grid step after 45).
+const GOLDEN_STEPS: usize = 45;
+
+/// The largest value of `f` on `[a, b]` by golden-section search (`f` taken
+/// as unimodal there), and where: `(u, f(u))`.
+fn golden_max(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> (f64, f64) {
+    let r = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
+    let (mut fc, mut fd) = (f(c), f(d));
+    for _ in 0..GOLDEN_STEPS {
+        if fc >= fd {
+            b = d;
+            (d, fd) = (c, fc);
+            c = b - r * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            (c, fc) = (d, fd);
+            d = a + r * (b - a);
+            fd = f(d);
+        }
+    }
+    if fc >= fd {
+        (c, fc)
+    } else {
+        (d, fd)
+    }
+}
+
 /// `[gripper]` of a scene. Lengths in m, tool-frame axes (x across the finger width, y closing, z approach).
 /// The opening range and the boxes are required: no robot's hand is assumed
 /// ([`Gripper::default`] is Baxter's, a placeholder for a scene without `[gripper]`,
@@ -241,6 +286,135 @@ impl Gripper {
             side_x: x1 - x0,
             side_z: z1 - z0,
             centre: Vector3::new((x0 + x1) / 2.0, (ylo + yhi) / 2.0, (z0 + z1) / 2.0),
+        })
+    }
+
+    /// The pad-object contact at `grasp` on any solid (`query`, in the object
+    /// frame), from its real geometry: the pads close along tool y over their
+    /// footprint (the finger's width along tool x, its length along tool z up
+    /// to its tip) and stop where the solid first meets them; each pad's
+    /// contact is the part of the solid within `TOUCH` (1 µm) of that plane (a
+    /// rectangle on a flat face, a line along a cylinder, a point on a sphere),
+    /// found on a `PATCH_GRID` (9 x 25) of lines along y and its edges refined by
+    /// bisection. The patch reported is the pad's with the smaller
+    /// half-diagonal (the weaker in torsion); its centre is the two pads'
+    /// midpoint. `None` when no line of the footprint meets the solid.
+    #[must_use]
+    pub fn patch_on(
+        &self,
+        grasp: &crate::planning::Grasp,
+        query: &crate::engine::solid::SolidQuery,
+    ) -> Option<PadPatch> {
+        let [fw, _, fl] = self.finger;
+        let (x0, x1, z0, z1) = (-fw / 2.0, fw / 2.0, self.finger_tip - fl, self.finger_tip);
+        let x = grasp.object_from_grasp;
+        let dir = x.rotation * Vector3::y();
+        let reach = self.max_opening.max(fw).max(fl);
+        // The solid's first surface met by the +y pad (largest exit along y) and the -y pad (smallest entry).
+        let extremes = |px: f64, pz: f64| -> Option<(f64, f64)> {
+            let origin = (x * nalgebra::Point3::new(px, 0.0, pz)).coords;
+            let chords = query.chords(&origin, &dir, reach);
+            let lo = chords.iter().map(|c| c.enter).fold(f64::INFINITY, f64::min);
+            let hi = chords.iter().map(|c| c.leave).fold(f64::NEG_INFINITY, f64::max);
+            (!chords.is_empty()).then_some((lo, hi))
+        };
+        let (nx, nz) = PATCH_GRID;
+        let at = |i: usize, n: usize, a: f64, b: f64| a + (b - a) * i as f64 / (n - 1) as f64;
+        let grid: Vec<GridLine> = (0..nz)
+            .flat_map(|k| (0..nx).map(move |i| (i, k)))
+            .map(|(i, k)| {
+                let (px, pz) = (at(i, nx, x0, x1), at(k, nz, z0, z1));
+                (px, pz, extremes(px, pz))
+            })
+            .collect();
+        let (dx, dz) = ((x1 - x0) / (nx - 1) as f64, (z1 - z0) / (nz - 1) as f64);
+        // Each pad's stop: the grid's best line, then the surface's extreme between
+        // grid lines (a curved side's) by golden-section search along x, then z.
+        let reach_of = |sign: f64, px: f64, pz: f64| {
+            extremes(px, pz).map_or(f64::NEG_INFINITY, |(lo, hi)| if sign > 0.0 { hi } else { -lo })
+        };
+        let stop = |sign: f64| -> Option<(f64, f64, f64)> {
+            let best =
+                grid.iter().map(|(px, pz, _)| (*px, *pz, reach_of(sign, *px, *pz))).max_by(|a, b| a.2.total_cmp(&b.2));
+            let (mut px, mut pz, mut top) = best.filter(|b| b.2.is_finite())?;
+            for _ in 0..2 {
+                for along_x in [true, false] {
+                    let (c, h, lo, hi) = if along_x { (px, dx, x0, x1) } else { (pz, dz, z0, z1) };
+                    let at = |u: f64| if along_x { reach_of(sign, u, pz) } else { reach_of(sign, px, u) };
+                    let (u, v) = golden_max(at, (c - h).max(lo), (c + h).min(hi));
+                    if v > top {
+                        top = v;
+                        if along_x {
+                            px = u;
+                        } else {
+                            pz = u;
+                        }
+                    }
+                }
+            }
+            Some((sign * top, px, pz))
+        };
+        let (plus, minus) = (stop(1.0)?, stop(-1.0)?);
+        // One pad's contact rectangle (x_lo, x_hi, z_lo, z_hi): the grid lines within
+        // TOUCH of its stop and the stop's own line, each outermost one's edge by bisection.
+        let rectangle = |sign: f64, (stop, sx, sz): (f64, f64, f64)| -> (f64, f64, f64, f64) {
+            let on_line = |e: Option<(f64, f64)>| {
+                e.is_some_and(|(lo, hi)| if sign > 0.0 { hi >= stop - TOUCH } else { lo <= stop + TOUCH })
+            };
+            let touches = |px: f64, pz: f64| on_line(extremes(px, pz));
+            let on: Vec<(f64, f64)> = grid
+                .iter()
+                .filter(|(_, _, e)| on_line(*e))
+                .map(|(px, pz, _)| (*px, *pz))
+                .chain(std::iter::once((sx, sz)))
+                .collect();
+            // From `inside`, grid steps along `step` while the pad still touches (within
+            // the footprint), then the edge between the last step on and the next off.
+            let edge = |inside: (f64, f64), step: (f64, f64)| -> (f64, f64) {
+                let next = |p: (f64, f64)| ((p.0 + step.0).clamp(x0, x1), (p.1 + step.1).clamp(z0, z1));
+                let mut a = inside;
+                for _ in 0..nx.max(nz) {
+                    let b = next(a);
+                    if b == a || !touches(b.0, b.1) {
+                        break;
+                    }
+                    a = b;
+                }
+                let mut b = next(a);
+                if b == a {
+                    return a;
+                }
+                for _ in 0..BISECTIONS {
+                    let m = ((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0);
+                    if touches(m.0, m.1) {
+                        a = m;
+                    } else {
+                        b = m;
+                    }
+                }
+                a
+            };
+            let pick = |key: &dyn Fn(&(f64, f64)) -> f64| {
+                on.iter().copied().max_by(|a, b| key(a).total_cmp(&key(b))).unwrap_or((sx, sz))
+            };
+            let x_hi = edge(pick(&|p| p.0), (dx, 0.0)).0;
+            let x_lo = edge(pick(&|p| -p.0), (-dx, 0.0)).0;
+            let z_hi = edge(pick(&|p| p.1), (0.0, dz)).1;
+            let z_lo = edge(pick(&|p| -p.1), (0.0, -dz)).1;
+            (x_lo, x_hi, z_lo, z_hi)
+        };
+        let (p, m) = (rectangle(1.0, plus), rectangle(-1.0, minus));
+        let (plus, minus) = (plus.0, minus.0);
+        let sides = |r: (f64, f64, f64, f64)| (r.1 - r.0, r.3 - r.2);
+        let (sp, sm) = (sides(p), sides(m));
+        let (side_x, side_z) = if sp.0.hypot(sp.1) <= sm.0.hypot(sm.1) { sp } else { sm };
+        let mid = |r: (f64, f64, f64, f64)| ((r.0 + r.1) / 2.0, (r.2 + r.3) / 2.0);
+        let (cp, cm) = (mid(p), mid(m));
+        Some(PadPatch {
+            width: plus - minus,
+            side_x,
+            side_z,
+            centre: Vector3::new((cp.0 + cm.0) / 2.0, (plus + minus) / 2.0, (cp.1 + cm.1) / 2.0),
         })
     }
 

@@ -405,23 +405,6 @@ impl Scene {
         ))
     }
 
-    /// An error unless the object is a box, for `needed_by`, which takes its
-    /// faces as flat pads' partners (the feasibility filter, the dense set,
-    /// the friction grasp).
-    pub fn require_box(&self, needed_by: &str) -> Result<(), Error> {
-        if self.object.is_box() {
-            return Ok(());
-        }
-        Err(field_err(
-            &self.source,
-            "object.shape",
-            format!(
-                "{needed_by} takes the object as a box so far; this one is a {} (evaluate, sweep and simulate with a welded grasp take any shape)",
-                self.object.solid.kind()
-            ),
-        ))
-    }
-
     /// The dense candidate set of `[grasp_space]` on this scene's object.
     #[must_use]
     pub fn dense_grasps(&self) -> Vec<Grasp> {

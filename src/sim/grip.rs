@@ -13,7 +13,9 @@
 //! **Control**, per finger along its own closing coordinate `d` (opening = d₊ + d₋),
 //! by rapier's joint motor (force-based, solved implicitly with the contacts: an
 //! explicit PD on a 30 g finger at dt = 1 ms is unstable beyond c = 2m/dt = 60 N·s/m):
-//! - open (approach, descent) and release: `f = clamp(k (d_open − d) − c ḋ, ±F)`;
+//! - open (approach, descent) and release: `f = clamp(k (d_open − d) − c ḋ, ±F)`,
+//!   `d_open` half the grasp's width plus [`PRESHAPE_CLEARANCE`] (a hand
+//!   pre-shaped to the object), at most half the stroke `max_opening`;
 //! - close (the grasp hold and the task): `f = clamp(−c (ḋ + v_close), ±F)` with
 //!   `c v_close ≫ F`: the finger closes at `v_close` until the pad meets the
 //!   object, where the clamp makes the squeeze exactly `F`;
@@ -62,7 +64,10 @@ pub struct FrictionSettings {
     pub pgs_iterations: usize,
     /// Closing speed of each finger before contact (m/s); default 0.05.
     pub close_speed: f64,
-    /// Slip beyond which a run is `slipped`: translation (mm); default 5.
+    /// Slip beyond which a run is `slipped`: translation (mm); default 2. Held
+    /// runs stay below 0.42 mm on every shipped object (the bottle's), the box
+    /// below 0.1 mm; at 5 mm (the default before 2026-12-18) a mug that slid 4 mm
+    /// down the pads until their top edge met its rim counted as held.
     pub slip_mm: f64,
     /// ... or rotation (deg); default 3.
     pub slip_deg: f64,
@@ -79,7 +84,7 @@ impl Default for FrictionSettings {
             solver_iterations: 2,
             pgs_iterations: 4,
             close_speed: 0.05,
-            slip_mm: 5.0,
+            slip_mm: 2.0,
             slip_deg: 3.0,
             drop_mm: 50.0,
             lost_steps: 20,
@@ -172,6 +177,14 @@ impl FrictionGrip {
             None => (chain.clone(), g.finger_mass, box_inertia(g.finger_mass, g.finger)),
         };
         let (pad, pad_z) = g.pad_box();
+        let patch = setup.pad_patch(grasp);
+        // The hand pre-shaped to the grasp's width plus PRESHAPE_CLEARANCE per side, within its stroke.
+        let open = match patch {
+            Some(p) if p.width / 2.0 + PRESHAPE_CLEARANCE < g.max_opening / 2.0 - 1e-9 => {
+                p.width / 2.0 + PRESHAPE_CLEARANCE
+            }
+            _ => g.max_opening / 2.0,
+        };
         let spec = FingerSpec {
             body,
             body_from_tool: frame.body_from_frame,
@@ -179,7 +192,7 @@ impl FrictionGrip {
             inertia_com,
             pad_half: pad / 2.0,
             pad_z,
-            open: g.max_opening / 2.0,
+            open,
             friction: g.friction.unwrap_or(0.0),
             contact_frequency: settings.contact_frequency,
             solver_iterations: settings.solver_iterations,
@@ -191,7 +204,7 @@ impl FrictionGrip {
             arm,
             force: g.force.unwrap_or(0.0),
             tool_from_object0: None,
-            slip_point: g.patch(grasp, &setup.scene.object.size).map_or(Vector3::zeros(), |p| p.centre),
+            slip_point: patch.map_or(Vector3::zeros(), |p| p.centre),
             mode: FingerMode::Open,
             lost: 0,
             max_slip: (0.0, 0.0),
@@ -265,6 +278,14 @@ impl FrictionGrip {
         [state[0].0, state[1].0]
     }
 }
+
+/// How far each pad stands off the object while the hand is open (m): the
+/// fingers open to the grasp's width plus this per side (at most the stroke),
+/// so that at the closing speed (0.05 m/s) they meet the object 0.25 s into
+/// the grasp hold (0.3 s in the shipped scenes), whatever the object's width.
+/// The shipped boxes' widths leave less than this in the stroke: their hands
+/// open fully, as before.
+pub const PRESHAPE_CLEARANCE: f64 = 0.0125;
 
 /// The open fingers' position motor (N/m, N·s/m).
 const OPEN_STIFFNESS: f64 = 2000.0;

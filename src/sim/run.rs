@@ -298,7 +298,12 @@ pub fn simulate_run(setup: &Setup, task: &Task, grasp: &Grasp, opts: &SimOptions
     };
     let mut run = Runner::new(setup, task, grasp, opts, &refs)?;
     let mut log = Vec::with_capacity(refs.steps.len());
+    // The pads pass through the object during the approach (phase 0) and touch it from the descent on.
+    let descend_start = refs.steps.iter().position(|r| r.phase != 0).unwrap_or(0);
     for (k, r) in refs.steps.iter().enumerate() {
+        if k == descend_start && run.grip.is_some() {
+            run.sim.pads_touch(true);
+        }
         if k % 100 == 0 && interrupt::requested() {
             summary.status = SimStatus::Interrupted;
             summary.steps = k;

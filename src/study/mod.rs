@@ -332,13 +332,6 @@ fn input_digests(
 /// The grip objective needs the scene's grip model (`[gripper]` force and friction).
 fn check_grip_objective(objectives: &[crate::metrics::objective::Objective], inputs: &Inputs) -> Result<(), BadInput> {
     let grip = objectives.contains(&crate::metrics::objective::Objective::Grip);
-    if grip && !inputs.setup.scene.object.is_box() {
-        return Err(BadInput(format!(
-            "--objectives grip: the grip model takes the object as a box so far; the scene {} has a {}",
-            inputs.setup.scene.source,
-            inputs.setup.scene.object.solid.kind()
-        )));
-    }
     if grip && inputs.setup.scene.gripper.grip().is_none() {
         let names = objectives.iter().map(|o| o.name()).collect::<Vec<_>>().join(",");
         return Err(BadInput(format!(

@@ -202,7 +202,7 @@ pub fn files_under(dir: &std::path::Path) -> std::collections::BTreeMap<String, 
     out
 }
 
-/// `scenes/<name>` rewritten into `dir`: its URDF path absolute (or `urdf`), `edit` applied.
+/// `scenes/<name>` rewritten into `dir`: its URDF path (or `urdf`) and a mesh object's file absolute, `edit` applied.
 pub fn rewritten_scene(
     dir: &std::path::Path,
     name: &str,
@@ -212,12 +212,16 @@ pub fn rewritten_scene(
     let text = std::fs::read_to_string(repo(&format!("scenes/{name}"))).unwrap();
     let text: Vec<String> = text
         .lines()
-        .map(|l| match l.strip_prefix("urdf = \"../") {
-            Some(rest) => {
+        .map(|l| match (l.strip_prefix("urdf = \"../"), l.strip_prefix("mesh = \"")) {
+            (Some(rest), _) => {
                 let default = repo(rest.split('"').next().unwrap());
                 format!("urdf = {:?}", urdf.unwrap_or(&default).display().to_string())
             }
-            None => l.to_string(),
+            // A mesh object's file, relative to scenes/.
+            (_, Some(rest)) => {
+                format!("mesh = {:?}", repo("scenes").join(rest.split('"').next().unwrap()).display().to_string())
+            }
+            _ => l.to_string(),
         })
         .collect();
     let out = dir.join(format!("{}_{name}", dir.read_dir().unwrap().count()));
