@@ -44,8 +44,11 @@ pub fn pareto_ranks(points: &[Point]) -> Vec<usize> {
     }
     let mut rank = vec![usize::MAX; n];
     let mut current: Vec<usize> = (0..n).filter(|&i| dominated_by[i] == 0).collect();
-    let mut r = 0;
-    while !current.is_empty() {
+    // Each pass ranks at least one point (dominance is acyclic), so n passes suffice.
+    for r in 0..n {
+        if current.is_empty() {
+            break;
+        }
         let mut next = Vec::new();
         for &i in &current {
             rank[i] = r;
@@ -58,7 +61,6 @@ pub fn pareto_ranks(points: &[Point]) -> Vec<usize> {
         }
         next.sort_unstable();
         current = next;
-        r += 1;
     }
     rank
 }
