@@ -314,3 +314,41 @@ fn a_scene_without_a_gripper_is_refused_where_a_hand_is_needed() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("no_palm.toml") && err.contains("missing field `palm`"), "{err}");
 }
+
+/// Pads that would touch nothing are not a grasp: with Baxter's fingers
+/// ending 6 cm short of the grasp point (`finger_tip = -0.06`, the grasp 5 cm
+/// below the top face, so the pads stop 1 cm above the box) every paper grasp
+/// is rejected as `no_contact`, where before it passed the filter without a
+/// grip margin; 4 cm short (1 cm of pad on the box) they are feasible and each
+/// has a grip margin (from a 1 cm by 42 mm patch).
+#[test]
+fn pads_that_touch_nothing_are_rejected() {
+    let dir = tempfile::tempdir().unwrap();
+    let at = |tip: &str| {
+        common::rewritten_scene(dir.path(), "paper_friction.toml", None, |t| {
+            assert!(t.contains("\nfinger_tip = 0.005 "));
+            t.replace("\nfinger_tip = 0.005 ", &format!("\nfinger_tip = {tip} "))
+        })
+    };
+    let run = |scene: &std::path::Path, out: &str| -> Value {
+        let out = dir.path().join(out);
+        let o = bin()
+            .args(["pareto", "--task", "tasks/task2.toml", "--objectives", "tov,grip", "--quiet", "--scene"])
+            .arg(scene)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_str(&std::fs::read_to_string(out.join("report/pareto_task2.json")).unwrap()).unwrap()
+    };
+    let short = run(&at("-0.06"), "short");
+    let cands = short["candidates"].as_array().unwrap();
+    assert!(cands.iter().all(|c| c["status"] == "no_contact"), "{short}");
+    assert_eq!(short["rejected_by"]["no_contact"], 10);
+    let touching = run(&at("-0.04"), "touching");
+    let feasible: Vec<&Value> =
+        touching["candidates"].as_array().unwrap().iter().filter(|c| c["feasible"] == true).collect();
+    assert!(!feasible.is_empty());
+    assert!(feasible.iter().all(|c| c["grip_margin"].as_f64().is_some_and(|g| g > 0.0)), "{touching}");
+}

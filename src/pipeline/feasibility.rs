@@ -1,5 +1,5 @@
 //! The feasibility filter of a grasp candidate, with the first reason it fails:
-//! in order, the gripper's opening, the gripper penetrating the object at the
+//! in order, the gripper's opening, the pads touching the object, the gripper penetrating the object at the
 //! grasp, IK along the whole path (pre-grasp, descent, task) and joint position
 //! limits (from the pipeline), joint velocity and torque limits from the URDF
 //! along the time-parametrised descent and task, and the gripper penetrating
@@ -37,6 +37,10 @@ pub enum Rejection {
         /// Widest opening (m).
         max: f64,
     },
+    /// The pads would not touch the object: it lies between them along the
+    /// closing line but beyond their footprint (past the finger tips, or
+    /// beside the fingers), so nothing holds it.
+    NoContact,
     /// A gripper part penetrates the object at the grasp.
     InObject {
         /// Palm or finger.
@@ -94,6 +98,7 @@ impl Rejection {
     pub fn label(&self) -> &'static str {
         match self {
             Rejection::GripperWidth { .. } => "gripper_width",
+            Rejection::NoContact => "no_contact",
             Rejection::InObject { .. } => "in_object",
             Rejection::Path { status } => status.label(),
             Rejection::VelocityLimit { .. } => "velocity_limit",
@@ -111,6 +116,9 @@ impl Rejection {
             }
             Rejection::GripperWidth { width: None, .. } => {
                 "gripper_width: the closing line through the grasp point misses the object".into()
+            }
+            Rejection::NoContact => {
+                "no_contact: the pads would not touch the object (it lies beyond their footprint)".into()
             }
             Rejection::InObject { part, depth } => {
                 format!("in_object: the {part} is {depth:.4} m inside the object at the grasp")
@@ -225,6 +233,9 @@ pub fn check_grasp_geometry(setup: &Setup, geometry: &TableClearance, grasp: &Gr
         Some(w) if w >= g.min_opening && w <= g.max_opening => w,
         _ => return Some(Rejection::GripperWidth { width, min: g.min_opening, max: g.max_opening }),
     };
+    if setup.pad_patch(grasp).is_none() {
+        return Some(Rejection::NoContact);
+    }
     let closed = g.parts(w);
     let obj = BoxShape { half_extents: size / 2.0 };
     for p in &closed {
