@@ -304,3 +304,13 @@ fn a_value_is_not_better_than_itself() {
     assert!(Objective::Tov.better(2.0, 1.0) && !Objective::Tov.better(1.0, 2.0));
     assert!(Objective::Tme.better(1.0, 2.0) && !Objective::Tme.better(2.0, 1.0));
 }
+
+/// Unequal weights: the weighted-sum cost is w·x (not x/w, not x + w), so
+/// (1, 0) beats (0, 0.6) under weights (1, 2), 1 against 1.2, and loses
+/// under (2, 1), 2 against 0.6.
+#[test]
+fn the_weighted_sum_weighs_each_cost() {
+    let points: Vec<Point> = vec![vec![1.0, 0.0], vec![0.0, 0.6]];
+    assert_eq!(weighted_sum_choice(&points, &[1.0, 2.0]), Some(0));
+    assert_eq!(weighted_sum_choice(&points, &[2.0, 1.0]), Some(1));
+}
