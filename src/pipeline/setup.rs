@@ -127,9 +127,13 @@ impl Setup {
         if o.is_box() {
             self.scene.gripper.patch(grasp, &o.size)
         } else {
-            let query = self.object_rays.get_or_init(|| crate::engine::solid::SolidQuery::rays_only(&o.solid).into());
-            self.scene.gripper.patch_on(grasp, query)
+            self.scene.gripper.patch_on(grasp, self.object_rays())
         }
+    }
+
+    /// Ray queries on the object's solid, built once (a variant's clone shares them).
+    fn object_rays(&self) -> &crate::engine::solid::SolidQuery {
+        self.object_rays.get_or_init(|| crate::engine::solid::SolidQuery::rays_only(&self.scene.object.solid).into())
     }
 
     /// The grip objective's model of `grasp`: `None` when the scene's gripper has
@@ -443,6 +447,10 @@ impl Setup {
     #[must_use]
     pub fn varied(&self, variant: &Variant, tasks: &[Task]) -> (Setup, Vec<Task>) {
         let v = variant;
+        // The variants keep the object's shape: built here, its ray queries are shared by every clone.
+        if !self.scene.object.is_box() {
+            self.object_rays();
+        }
         let mut s = self.clone();
         let o = &mut s.scene.object;
         if let Some([dx, dy]) = v.position {
