@@ -135,8 +135,8 @@ fn held_object_moves_with_the_hand_and_leaves_with_its_velocity() {
         nalgebra::Translation3::new(0.0, 0.0, 0.05),
         nalgebra::Rotation3::from_euler_angles(0.0, 0.0, 0.4),
     );
-    let props =
-        postgrasp::engine::Props { base_from_object: tool * tool_from_object, ..postgrasp::sim::scene_props(&s, None) };
+    let mut props = postgrasp::sim::scene_props(&s, None);
+    props.object.base_from_object = tool * tool_from_object;
     let dt = 1e-3;
     let mut sim = SimWorld::new(chain, Some(&props), &Q0, WorldOptions { dt, ..WorldOptions::default() });
     let wrist = chain.frames[s.frame].body.unwrap();

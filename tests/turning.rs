@@ -348,7 +348,7 @@ fn the_direction_of_a_turn_on_a_planar_arm() {
         "spin.toml",
     )
     .unwrap();
-    let object = postgrasp::planning::ObjectSpec {
+    let object = postgrasp::model::ObjectSpec {
         solid: postgrasp::model::Solid::Box { size: Vector3::new(0.1, 0.2, 0.3) },
         com: Vector3::zeros(),
         size: Vector3::new(0.1, 0.2, 0.3),

@@ -15,7 +15,7 @@ use nalgebra::Vector3;
 use rapier3d_f64::prelude::*;
 
 use crate::engine::convert::{mat_to_glam, pose_from_glam, pose_to_glam, vec_from_glam, vec_to_glam};
-use crate::model::Chain;
+use crate::model::{Chain, ObjectSpec, Table};
 use crate::spatial::{Pose, SpatialInertia};
 
 /// Settings of the simulated world.
@@ -35,23 +35,14 @@ impl Default for WorldOptions {
     }
 }
 
-/// The object, and the table it stands on.
+/// What the world holds besides the robot: the scene's table and object (the
+/// object where it stands at the start), and the fingers of a friction grasp.
 #[derive(Clone, Debug)]
 pub struct Props {
-    /// Table box edge lengths (m).
-    pub table_size: Vector3<f64>,
-    /// Table box centre, base frame (m).
-    pub table_position: Vector3<f64>,
-    /// The object's shape in its frame.
-    pub object_solid: crate::model::Solid,
-    /// The object's CoM in its frame (m).
-    pub object_com: Vector3<f64>,
-    /// Object mass (kg).
-    pub object_mass: f64,
-    /// Object inertia about its CoM, object axes (kg·m²).
-    pub object_inertia_com: nalgebra::Matrix3<f64>,
-    /// Object pose at the start, base frame.
-    pub base_from_object: Pose,
+    /// The table box.
+    pub table: Table,
+    /// The object: its solid, mass properties and start pose.
+    pub object: ObjectSpec,
     /// Fingers that hold the object by friction (`None`: the object is fixed to the hand when grasped).
     pub fingers: Option<crate::engine::FingerSpec>,
 }
@@ -180,20 +171,20 @@ impl SimWorld {
                     InteractionGroups::all()
                 }
             };
-            let table = ColliderBuilder::cuboid(p.table_size.x / 2.0, p.table_size.y / 2.0, p.table_size.z / 2.0)
-                .translation(vec_to_glam(&p.table_position))
+            let table = ColliderBuilder::cuboid(p.table.size.x / 2.0, p.table.size.y / 2.0, p.table.size.z / 2.0)
+                .translation(vec_to_glam(&p.table.position))
                 .friction(opts.friction)
                 .collision_groups(groups(TABLE))
                 .solver_groups(groups(TABLE))
                 .build();
             sim.world.colliders.insert(table);
             sim.object_mprops = MassProperties::with_inertia_matrix(
-                vec_to_glam(&p.object_com),
-                p.object_mass,
-                mat_to_glam(&p.object_inertia_com),
+                vec_to_glam(&p.object.com),
+                p.object.mass,
+                mat_to_glam(&p.object.inertia_com),
             );
             let rb = RigidBodyBuilder::dynamic()
-                .pose(pose_to_glam(&p.base_from_object))
+                .pose(pose_to_glam(&p.object.base_from_object))
                 .additional_mass_properties(sim.object_mprops)
                 .can_sleep(false)
                 .build();
@@ -201,7 +192,7 @@ impl SimWorld {
             // The pads combine by Min: raising the object's coefficient to theirs makes the
             // pad-object friction exactly the pads'.
             let friction = p.fingers.as_ref().map_or(opts.friction, |f| opts.friction.max(f.friction));
-            let c = crate::engine::solid::collider(&p.object_solid)
+            let c = crate::engine::solid::collider(&p.object.solid)
                 .density(0.0)
                 .friction(friction)
                 .collision_groups(groups(OBJECT))

@@ -21,7 +21,7 @@ pub use candidates::{
 pub use grasp::Grasp;
 pub use gripper::{GraspModel, Gripper, GripperPart, PadPatch};
 pub use limits::Limits;
-pub use scene::{ControllerSettings, ObjectSpec, Safety, Scene, Table, Timing};
+pub use scene::{ControllerSettings, Safety, Scene, Timing};
 pub use task::{ObjectState, Phase, Segment, Task, Turn};
 pub use time_law::TimeLaw;
 pub use trajectory::{sample_times, GraspPath, LinePath, Waypoint};

@@ -15,8 +15,8 @@
 use nalgebra::{Translation3, Vector3, Vector6};
 
 use crate::kinematics::ik::{PathPoint, PathTarget};
+use crate::model::ObjectSpec;
 use crate::planning::path_file::REST_FRACTION;
-use crate::planning::scene::ObjectSpec;
 use crate::planning::task::{stack, Task};
 use crate::spatial::Pose;
 

@@ -133,12 +133,10 @@ pub struct RecordingInputs<'a> {
     pub scene_text: &'a str,
     /// Where the scene came from.
     pub scene_source: &'a str,
-    /// Table box edge lengths (m).
-    pub table_size: nalgebra::Vector3<f64>,
-    /// Table box centre in the base frame (m).
-    pub table_position: nalgebra::Vector3<f64>,
-    /// The object's shape in its frame.
-    pub object_solid: &'a crate::model::Solid,
+    /// The table the object stands on.
+    pub table: &'a crate::model::Table,
+    /// The object (its shape is drawn; its pose comes from the log).
+    pub object: &'a crate::model::ObjectSpec,
     /// The analytic run of the same task and grasp (for `/metrics` and the planned path).
     pub analytic: Option<&'a RunResult>,
     /// Simulation time at which the task starts (s).
@@ -170,9 +168,8 @@ impl<'a> RecordingInputs<'a> {
             task,
             scene_text: &s.source_text,
             scene_source: &s.source,
-            table_size: s.table.size,
-            table_position: s.table.position,
-            object_solid: &s.object.solid,
+            table: &s.table,
+            object: &s.object,
             analytic,
             task_start: s.timing.task_start(),
             pads: PadGeometry::of(&s.gripper),
@@ -706,12 +703,12 @@ fn log_tf(ch: &Channels, inputs: &RecordingInputs, steps: &[(TreeStep, Option<us
     let t = step.t;
     let tree = inputs.tree;
     let table_pose =
-        Pose::from_parts(nalgebra::Translation3::from(inputs.table_position), nalgebra::Rotation3::identity());
+        Pose::from_parts(nalgebra::Translation3::from(inputs.table.position), nalgebra::Rotation3::identity());
     let mut transforms = vec![
         transform(t, "world", &inputs.chain.base_link, &Pose::identity()),
         transform(t, "world", "object", &step.base_from_object),
         transform(t, "world", "table", &table_pose),
-        transform(t, "table", "table_top", &Pose::translation(0.0, 0.0, 0.5 * inputs.table_size.z)),
+        transform(t, "table", "table_top", &Pose::translation(0.0, 0.0, 0.5 * inputs.table.size.z)),
     ];
     for (st, qi) in steps {
         let j = &tree.joints[st.joint];
@@ -740,9 +737,9 @@ fn log_scene(
         ..SceneEntity::default()
     };
     let mut table = entity("table", "table");
-    table.cubes.push(cube(&inputs.table_size, Color { r: 0.55, g: 0.4, b: 0.25, a: 1.0 }));
+    table.cubes.push(cube(&inputs.table.size, Color { r: 0.55, g: 0.4, b: 0.25, a: 1.0 }));
     let mut object = entity("object", "object");
-    add_solid(&mut object, inputs.object_solid, &Pose::identity(), Color { r: 0.2, g: 0.4, b: 0.9, a: 0.9 });
+    add_solid(&mut object, &inputs.object.solid, &Pose::identity(), Color { r: 0.2, g: 0.4, b: 0.9, a: 0.9 });
     let mut paths = entity("paths", "world");
     paths.lines.push(line(planned, Color { r: 0.1, g: 0.8, b: 0.1, a: 1.0 }));
     paths.lines.push(line(actual, Color { r: 0.9, g: 0.2, b: 0.2, a: 1.0 }));

@@ -333,17 +333,7 @@ pub fn simulate_run(setup: &Setup, task: &Task, grasp: &Grasp, opts: &SimOptions
 /// scene puts it), with the fingers of a friction grasp.
 #[must_use]
 pub fn scene_props(setup: &Setup, fingers: Option<FingerSpec>) -> Props {
-    let o = &setup.scene.object;
-    Props {
-        table_size: setup.scene.table.size,
-        table_position: setup.scene.table.position,
-        object_solid: o.solid.clone(),
-        object_com: o.com,
-        object_mass: o.mass,
-        object_inertia_com: o.inertia_com,
-        base_from_object: o.base_from_object,
-        fingers,
-    }
+    Props { table: setup.scene.table.clone(), object: setup.scene.object.clone(), fingers }
 }
 
 /// The state of one simulated run between steps.
