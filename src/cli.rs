@@ -352,6 +352,30 @@ pub struct ParetoArgs {
     large: Large,
 }
 
+/// What `simulate` and `sweep` share: how the hand holds the object and what
+/// each simulated run writes.
+#[derive(Args, Debug)]
+struct SimFlags {
+    /// Do not write MCAP recordings.
+    #[arg(long)]
+    no_record: bool,
+    /// Also write each run's per-step simulation log sim/<task>_gNN.csv or sim/<task>_<label>.csv (about 13 MB per run).
+    #[arg(long)]
+    step_logs: bool,
+    /// A folder where recordings look for the URDF's visual meshes (package://NAME/... as DIR/NAME/...); repeat for several; before the scene's [robot] mesh_path and the URDF's own folders.
+    #[arg(long, value_name = "DIR")]
+    mesh_path: Vec<PathBuf>,
+    /// How the hand holds the object: fixed (welded where it is at the grasp) or friction (two fingers squeeze it; needs [gripper] force and friction). Default: the scene's [gripper] model.
+    #[arg(long)]
+    grasp_model: Option<crate::planning::GraspModel>,
+}
+
+impl SimFlags {
+    fn outputs(self) -> crate::study::SimOutputs {
+        crate::study::SimOutputs { record: !self.no_record, step_logs: self.step_logs, mesh_path: self.mesh_path }
+    }
+}
+
 /// `postgrasp simulate`.
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
@@ -370,18 +394,8 @@ pub struct SimulateArgs {
     /// Output directory (sim/, <task>_gNN.mcap or <task>_<label>.mcap).
     #[arg(long, default_value = "recordings")]
     out: PathBuf,
-    /// Do not write the MCAP recording.
-    #[arg(long)]
-    no_record: bool,
-    /// Also write the per-step simulation log sim/<task>_gNN.csv.
-    #[arg(long)]
-    step_logs: bool,
-    /// A folder where the recording looks for the URDF's visual meshes (package://NAME/... as DIR/NAME/...); repeat for several; before the scene's [robot] mesh_path and the URDF's own folders.
-    #[arg(long, value_name = "DIR")]
-    mesh_path: Vec<PathBuf>,
-    /// How the hand holds the object: fixed (welded where it is at the grasp) or friction (two fingers squeeze it; needs [gripper] force and friction). Default: the scene's [gripper] model.
-    #[arg(long)]
-    grasp_model: Option<crate::planning::GraspModel>,
+    #[command(flatten)]
+    sim: SimFlags,
     #[command(flatten)]
     large: Large,
 }
@@ -397,18 +411,8 @@ pub struct SweepArgs {
     /// Print nothing but errors.
     #[arg(long)]
     quiet: bool,
-    /// Do not write MCAP recordings.
-    #[arg(long)]
-    no_record: bool,
-    /// Also write the per-step simulation logs sim/<task>_gNN.csv (about 13 MB per run).
-    #[arg(long)]
-    step_logs: bool,
-    /// A folder where the recordings look for the URDF's visual meshes (package://NAME/... as DIR/NAME/...); repeat for several; before the scene's [robot] mesh_path and the URDF's own folders.
-    #[arg(long, value_name = "DIR")]
-    mesh_path: Vec<PathBuf>,
-    /// How the hand holds the object: fixed (welded where it is at the grasp) or friction (two fingers squeeze it; needs [gripper] force and friction). Default: the scene's [gripper] model.
-    #[arg(long)]
-    grasp_model: Option<crate::planning::GraspModel>,
+    #[command(flatten)]
+    sim: SimFlags,
     /// Run only the K-th of N slices of the (task, grasp) runs (K from 1) and write a shard file for `merge`.
     #[arg(long)]
     shard: Option<crate::study::Shard>,
@@ -551,7 +555,7 @@ impl RunSelection {
 
 fn execute(cli: Cli) -> Result<(), Failure> {
     use crate::commands;
-    use crate::study::{EvaluateRequest, ParetoRequest, RobustRequest, SimOutputs, SimulateRequest, SweepRequest};
+    use crate::study::{EvaluateRequest, ParetoRequest, RobustRequest, SimulateRequest, SweepRequest};
     match cli.command {
         Command::Dynamics(a) => commands::dynamics(&a.options()?),
         Command::Evaluate(a) => {
@@ -599,11 +603,10 @@ fn execute(cli: Cli) -> Result<(), Failure> {
                 tasks: vec![a.task],
                 grasps: grasps.to_string(),
                 gravity: None,
-                grasp_model: a.grasp_model,
+                grasp_model: a.sim.grasp_model,
                 allow_large: a.large.allow_large,
             };
-            let outputs = SimOutputs { record: !a.no_record, step_logs: a.step_logs, mesh_path: a.mesh_path };
-            commands::simulate(&SimulateRequest { runs, outputs }, &a.out)
+            commands::simulate(&SimulateRequest { runs, outputs: a.sim.outputs() }, &a.out)
         }
         Command::Robust(a) => {
             let runs = a.files.runs(None, None, a.large);
@@ -625,8 +628,7 @@ fn execute(cli: Cli) -> Result<(), Failure> {
         }
         Command::Merge(a) => commands::merge(&a.shards, &a.out, a.quiet),
         Command::Sweep(a) => {
-            let outputs = SimOutputs { record: !a.no_record, step_logs: a.step_logs, mesh_path: a.mesh_path };
-            let request = SweepRequest { runs: a.runs.runs(a.grasp_model), outputs };
+            let request = SweepRequest { runs: a.runs.runs(a.sim.grasp_model), outputs: a.sim.outputs() };
             commands::sweep(&request, &a.out, a.quiet, a.shard, a.gates.source().as_ref())
         }
     }

@@ -314,3 +314,18 @@ fn the_weighted_sum_weighs_each_cost() {
     assert_eq!(weighted_sum_choice(&points, &[1.0, 2.0]), Some(0));
     assert_eq!(weighted_sum_choice(&points, &[2.0, 1.0]), Some(1));
 }
+
+/// Two candidates with the same values: the copy is not a rival of the point
+/// it repeats. A margin is then that of the front without the copy, and a
+/// point that nothing else differs from has +∞ (docs/checks.md: the mutant
+/// that kept copies as rivals).
+#[test]
+fn a_repeated_point_is_not_its_own_rival() {
+    let front: Vec<Point> = vec![vec![0.0, 1.0], vec![0.0, 1.0], vec![1.0, 0.0]];
+    // max over the simplex of w·((1, 0) − (0, 1)) = w₁ − w₂: 1, at w = (1, 0).
+    for i in [0, 1] {
+        assert!((support_margin(&front, i) - 1.0).abs() < 1e-9, "point {i}: {}", support_margin(&front, i));
+    }
+    assert!((support_margin(&front, 2) - 1.0).abs() < 1e-9, "{}", support_margin(&front, 2));
+    assert_eq!(support_margin(&[vec![2.0, 3.0], vec![2.0, 3.0]], 0), f64::INFINITY);
+}
