@@ -2,7 +2,7 @@
 //! hand-made fronts, for three and four objectives.
 
 use postgrasp::metrics::pareto::{
-    dominates, ideal_nadir, knee, pareto_ranks, support_margin, supported, weighted_sum_choice, Point,
+    analyse, dominates, ideal_nadir, knee, pareto_ranks, support_margin, supported, weighted_sum_choice, Point,
 };
 use proptest::prelude::*;
 
@@ -174,6 +174,12 @@ fn non_convex_front() {
     convex.push(vec![0.5, 0.5, 0.5]);
     assert!(supported(&convex, 3));
     assert_eq!(weighted_sum_choice(&convex, &[1.0, 1.0, 1.0]), Some(3));
+    // What the report shows: the corners selectable, (0.7, 0.7, 0.7) not, a dominated
+    // point (1, 1, 1) neither (it is not on the front).
+    points.push(vec![1.0, 1.0, 1.0]);
+    let a = analyse(&points, &[1.0, 1.0, 1.0]);
+    assert_eq!(a.front, vec![0, 1, 2, 3]);
+    assert_eq!(a.selectable, vec![Some(true), Some(true), Some(true), Some(false), None]);
 }
 
 /// Four objectives, non-convex: the four unit-simplex corners `1 − e_i` and the
@@ -238,7 +244,9 @@ fn ties_ideal_nadir_and_knee() {
 /// tolerance must admit on the negative side only).
 #[test]
 fn points_on_a_flat_part_of_the_hull_are_supported() {
-    for scale in [1.0, 1e3] {
+    // The tolerance scales with the objectives: at 1e-3 a dent of 1e-9 is still a dent
+    // (docs/checks.md: the mutant that divided by the scale instead).
+    for scale in [1e-3, 1.0, 1e3] {
         let front: Vec<Point> = (0..5).map(|k| vec![scale * k as f64, scale * (4 - k) as f64]).collect();
         for i in 0..5 {
             assert!(supported(&front, i), "scale {scale}, point {i}: margin {}", support_margin(&front, i));
@@ -259,9 +267,16 @@ fn points_on_a_flat_part_of_the_hull_are_supported() {
             vec![x, y, 0.9 - x - y]
         })
         .collect();
-    for front in [&line, &plane] {
-        for i in 0..front.len() {
-            assert!(supported(front, i), "{front:?}, point {i}: margin {:e}", support_margin(front, i));
+    for scale in [1e-3, 1.0, 1e6] {
+        for front in [&line, &plane] {
+            let front: Vec<Point> = front.iter().map(|p| p.iter().map(|x| x * scale).collect()).collect();
+            for i in 0..front.len() {
+                assert!(
+                    supported(&front, i),
+                    "x {scale}: {front:?}, point {i}: margin {:e}",
+                    support_margin(&front, i)
+                );
+            }
         }
     }
 }
@@ -274,6 +289,10 @@ fn points_on_a_flat_part_of_the_hull_are_supported() {
 fn the_knee_scales_objectives_to_their_ranges() {
     let points: Vec<Point> = vec![vec![0.0, 100.0], vec![0.5, 20.0], vec![1.0, 0.0]];
     assert_eq!(knee(&points, &pareto_ranks(&points)), Some(1));
+    // An objective equal on the whole front has no range and is left out (scaled, it
+    // would be 0/0): the middle point, 0.3² + 0.3² from the ideal, is the knee.
+    let flat: Vec<Point> = vec![vec![0.0, 7.0, 1.0], vec![0.3, 7.0, 0.3], vec![1.0, 7.0, 0.0]];
+    assert_eq!(knee(&flat, &pareto_ranks(&flat)), Some(1));
 }
 
 /// `--objectives` names at least two objectives, each once; `--weights` one
