@@ -167,3 +167,62 @@ fn pareto_chosen_grasps_read_back() {
     let labels: Vec<&serde_json::Value> = sim.as_array().unwrap().iter().map(|r| &r["label"]).collect();
     assert_eq!(labels, front_a.iter().take(2).collect::<Vec<_>>(), "sim_summary.json names the grasps by label");
 }
+
+/// `sweep` simulates the candidates the scene's hand can take and no other:
+/// a grasp that `pareto` rejects for its geometry (here the can's dense set:
+/// grasps across its height put the lower finger's 10 mm into the table, by
+/// the scene's finger thickness, since its pad is at the can's bottom; grasps
+/// 1 cm off its axis put a finger 1.6 mm into it) is `infeasible` in
+/// `sim_summary.csv`, with `pareto`'s own words, and writes no recording;
+/// `evaluate` marks the same reason beside the row. Before, 38 of the 96 such
+/// runs of the three tasks simulated "ok": the pads do not collide with the
+/// table, and a welded grasp has no fingers.
+#[test]
+fn sweep_simulates_only_what_the_hand_can_take() {
+    let dir = tempfile::tempdir().unwrap();
+    let (scene, task, grasps) = ("scenes/can.toml", "tasks/task1.toml", "dense:1,2,13,28");
+    let o = bin()
+        .args(["pareto", "--scene", scene, "--task", task, "--grasps", grasps, "--quiet", "--out"])
+        .arg(dir.path().join("p"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows = |path: std::path::PathBuf| -> Vec<csv::StringRecord> {
+        let text = std::fs::read_to_string(path).unwrap();
+        let body: String = text.lines().filter(|l| !l.starts_with('#')).map(|l| format!("{l}\n")).collect();
+        csv::Reader::from_reader(body.as_bytes()).records().map(|r| r.unwrap()).collect()
+    };
+    // Pareto's candidates: (label, status, reason).
+    let pareto: Vec<(String, String, String)> = rows(dir.path().join("p/report/pareto_task1.csv"))
+        .iter()
+        .map(|r| (r[1].to_string(), r[11].to_string(), r[12].to_string()))
+        .collect();
+    let statuses: Vec<&str> = pareto.iter().map(|p| p.1.as_str()).collect();
+    assert_eq!(statuses, ["in_object", "ok", "table_collision", "table_collision"], "{pareto:?}");
+    assert!(pareto[2].2.ends_with("is 0.0100 m inside the table"), "{}", pareto[2].2);
+    let out = dir.path().join("s");
+    let o = bin()
+        .args(["sweep", "--scene", scene, "--task", task, "--grasps", grasps, "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let sim = rows(out.join("report/sim_summary.csv"));
+    assert_eq!(sim.len(), 4);
+    for ((label, status, reason), s) in pareto.iter().zip(&sim) {
+        assert_eq!(&s[2], label);
+        let mcap = out.join(format!("task1_{}.mcap", file_safe(label)));
+        if status == "ok" {
+            assert_eq!(&s[3], "ok", "{label}: {:?}", s);
+            assert!(mcap.exists(), "{label} was simulated and recorded");
+        } else {
+            assert_eq!(&s[3], "infeasible", "{label}: {:?}", s);
+            assert_eq!(s[4].to_string(), format!("infeasible, not simulated: {reason}"));
+            assert_eq!(&s[5], "0", "{label}: no steps");
+            assert!(!mcap.exists(), "{label}: no recording");
+            assert!(stdout.contains(reason.as_str()), "the tables say it: {reason}\n{stdout}");
+        }
+    }
+    assert!(stdout.contains("4 simulated runs: 3 infeasible, 1 ok"), "{stdout}");
+}

@@ -416,7 +416,11 @@ fn a_cylinder_stands_is_evaluated_and_simulated() {
 fn recordings_show_the_object_s_shape() {
     use foxglove::Decode;
     let dir = tempfile::tempdir().unwrap();
-    let (p, t) = prism(7, 0.03, 0.1);
+    // Eight sides: the closing line (object x) joins two opposite vertices, so
+    // fingers closing evenly about the grasp point meet both. On seven sides the
+    // chord runs from a vertex to a face, off-centre, and the check `sweep` and
+    // `simulate` make first finds a finger 1.5 mm inside: not simulated.
+    let (p, t) = prism(8, 0.03, 0.1);
     write_obj(&dir.path().join("prism.obj"), &p, &t);
     let prism_scene = scene_with(
         dir.path(),

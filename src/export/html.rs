@@ -212,13 +212,12 @@ pub fn index(
             esc(&out.selection.verdict)
         );
         body.push_str("<table><tr><th>grasp</th><th>label</th><th>H_TOV</th><th>H_TME</th><th>H_TEM</th><th>margin</th><th>τ/limit</th><th>status</th><th></th></tr>");
-        for r in &out.runs {
+        for (r, mark) in out.runs.iter().zip(&out.marks) {
             let best = |b: Option<usize>| if b == Some(r.grasp) { " best" } else { "" };
             let m = r.metrics.as_ref();
             let f = |v: Option<f64>, d: usize| v.map_or_else(|| "–".to_string(), |x| format!("{x:.d$}"));
             let peak = m.map(|m| m.peak_torque_fraction.iter().copied().fold(0.0, f64::max));
             let label = r.status.label();
-            let mark = crate::export::markdown::torque_mark(inputs, task, r);
             let run_id = runs.len();
             let data = if runs.len() < MAX_REPLAYS {
                 replay(r)
@@ -253,8 +252,8 @@ pub fn index(
                 f(m.map(|m| m.min_limit_margin), 3),
                 f(peak, 3),
                 if mark.is_some() { "warn" } else { status_class(label) },
-                esc(&mark.clone().map_or_else(|| r.status.describe(), |m| format!("{label}, {m}"))),
-                esc(&mark.as_ref().map_or_else(|| r.status.describe(), |_| format!("{label}, torque_limit"))),
+                esc(&mark.as_ref().map_or_else(|| r.status.describe(), |m| format!("{label}, {}", m.describe()))),
+                esc(&mark.as_ref().map_or_else(|| r.status.describe(), |m| format!("{label}, {}", m.label()))),
                 if has_replay { format!("<button onclick=\"pick({run_id})\">replay</button>") } else { String::new() }
             );
         }

@@ -51,14 +51,6 @@ fn label_suffix(grasp: usize, label: &str) -> String {
     }
 }
 
-/// Where the run first exceeds a joint's velocity limit, else its effort
-/// limit, in the words of `pareto`'s `velocity_limit` and `torque_limit`
-/// rejections (`evaluate` keeps the run's status, so the tables mark it beside).
-#[must_use]
-pub fn torque_mark(inputs: &Inputs, task: &crate::planning::Task, r: &crate::pipeline::RunResult) -> Option<String> {
-    crate::pipeline::feasibility::limit_excess(&inputs.setup, task, r).map(|x| x.describe())
-}
-
 /// The per-task tables printed to the terminal (and embedded in report.md).
 #[must_use]
 pub fn tables(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm) -> String {
@@ -70,7 +62,7 @@ pub fn tables(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm) -> String {
             "{:>5} {:>11} {:>12} {:>10} {:>8} {:>8} {:>8} {:>8} {:>8} {:>6}  status",
             "grasp", "H_TOV", "H_TME", "H_TEM", "TOV/max", "TME/max", "TEM/max", "margin", "τ/limit", "grip"
         );
-        for (r, n) in o.runs.iter().zip(&o.selection.normalised) {
+        for ((r, n), mark) in o.runs.iter().zip(&o.selection.normalised).zip(&o.marks) {
             match (&r.metrics, n) {
                 (Some(m), Some(n)) => {
                     let v = match norm {
@@ -92,7 +84,7 @@ pub fn tables(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm) -> String {
                         peak,
                         m.grip_margin.map_or("-".to_string(), |g| format!("{g:.2}")),
                         r.status.label(),
-                        torque_mark(inputs, o.task, r).map_or(String::new(), |t| format!(", {t}"))
+                        mark.as_ref().map_or(String::new(), |t| format!(", {}", t.describe()))
                             + &label_suffix(r.grasp, &r.label)
                     );
                 }
@@ -111,7 +103,8 @@ pub fn tables(inputs: &Inputs, outcomes: &[TaskOutcome], norm: Norm) -> String {
                         "-",
                         "-",
                         r.status.describe(),
-                        label_suffix(r.grasp, &r.label)
+                        mark.as_ref().map_or(String::new(), |t| format!("; {}", t.describe()))
+                            + &label_suffix(r.grasp, &r.label)
                     );
                 }
             }
@@ -291,6 +284,7 @@ pub fn sim_status_line(r: &SimSummary) -> String {
         }
         SimStatus::Dropped { time } => format!("dropped at t = {time:.3} s"),
         SimStatus::Interrupted => "interrupted (nothing written)".into(),
+        SimStatus::Infeasible { reason } => format!("infeasible, not simulated: {reason}"),
     }
 }
 

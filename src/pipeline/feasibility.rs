@@ -301,6 +301,29 @@ pub fn check_run(
     None
 }
 
+/// What `evaluate` and `sweep` mark beside a run's status (the status stays
+/// the pipeline's): with a `[gripper]` (`clearance` given), `pareto`'s first
+/// reason to reject the candidate, its geometry and then, for an `ok` run, the
+/// checks along its path; without one, [`limit_excess`]. `result` must come
+/// from `evaluate_run_with(setup, task, grasp, Detail::Full)`.
+#[must_use]
+pub fn run_mark(
+    setup: &Setup,
+    clearance: Option<&TableClearance>,
+    task: &Task,
+    grasp: &Grasp,
+    result: &RunResult,
+) -> Option<Rejection> {
+    let along_path = |c| match result.status {
+        RunStatus::Ok => check_run(setup, c, task, grasp, result),
+        _ => limit_excess(setup, task, result),
+    };
+    match clearance {
+        Some(c) => check_grasp_geometry(setup, c, grasp).or_else(|| along_path(c)),
+        None => limit_excess(setup, task, result),
+    }
+}
+
 /// The first joint velocity beyond its URDF limit along the descent, then
 /// the task; else [`torque_excess`]: `pareto`'s `velocity_limit` and
 /// `torque_limit` rejections, and the mark beside `evaluate`'s status (which

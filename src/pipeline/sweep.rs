@@ -4,6 +4,7 @@
 use rayon::prelude::*;
 
 use crate::metrics::objective::{select, Norm, Selection, Values};
+use crate::pipeline::feasibility::{run_mark, Rejection, TableClearance};
 use crate::pipeline::run::{evaluate_run, RunResult};
 use crate::pipeline::setup::Inputs;
 use crate::pipeline::status::RunStatus;
@@ -15,6 +16,9 @@ pub struct TaskOutcome<'a> {
     pub task: &'a Task,
     /// One run per grasp, in the inputs' grasp order.
     pub runs: Vec<RunResult>,
+    /// Per run, what the tables mark beside its status
+    /// ([`crate::pipeline::feasibility::run_mark`]).
+    pub marks: Vec<Option<Rejection>>,
     /// Best grasps, normalised values and the verdict.
     pub selection: Selection,
 }
@@ -74,12 +78,16 @@ pub fn evaluate_pairs(
 pub fn outcomes(inputs: &Inputs, results: Vec<RunResult>, norm: Norm) -> Vec<TaskOutcome<'_>> {
     let mut it = results.into_iter();
     let mut out = Vec::with_capacity(inputs.tasks.len());
+    let setup = &inputs.setup;
+    let clearance = setup.scene.has_gripper.then(|| TableClearance::new(setup));
     for task in &inputs.tasks {
         let runs: Vec<RunResult> = it.by_ref().take(inputs.grasps.len()).collect();
+        let marks =
+            runs.par_iter().zip(&inputs.grasps).map(|(r, g)| run_mark(setup, clearance.as_ref(), task, g, r)).collect();
         let numbers: Vec<usize> = runs.iter().map(|r| r.grasp).collect();
         let values: Vec<Option<Values>> = runs.iter().map(|r| objectives(r, norm)).collect();
         let selection = select(&numbers, &values);
-        out.push(TaskOutcome { task, runs, selection });
+        out.push(TaskOutcome { task, runs, marks, selection });
     }
     out
 }

@@ -8,4 +8,6 @@ pub mod references;
 pub(crate) mod run;
 
 pub use grip::{FrictionSettings, GripAgreement, GripStep};
-pub use run::{scene_props, simulate_run, SimOptions, SimResult, SimStatus, SimSummary, StepLog, TorqueTrace};
+pub use run::{
+    scene_props, simulate_feasible, simulate_run, SimOptions, SimResult, SimStatus, SimSummary, StepLog, TorqueTrace,
+};

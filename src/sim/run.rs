@@ -12,6 +12,7 @@ use crate::dynamics::rnea;
 use crate::engine::{FingerSpec, Props, SimWorld, WorldOptions};
 use crate::error::Error;
 use crate::model::{Chain, Data};
+use crate::pipeline::feasibility::{check_grasp_geometry, TableClearance};
 use crate::pipeline::{interrupt, IkFailure, PlanFailure, Setup};
 use crate::planning::{Grasp, GraspModel, GraspPath, Task};
 use crate::sim::grip::{FingerMode, FrictionGrip, FrictionSettings, GripStep};
@@ -96,6 +97,13 @@ pub enum SimStatus {
     },
     /// Stopped by Ctrl-C before it finished (nothing of it is written).
     Interrupted,
+    /// Not simulated: the scene's gripper cannot take this grasp (the check
+    /// `pareto` makes first: its opening, a part inside the object or the
+    /// table, pads that touch nothing).
+    Infeasible {
+        /// The check's reason, as `pareto` words it.
+        reason: String,
+    },
 }
 
 impl From<PlanFailure> for SimStatus {
@@ -120,6 +128,7 @@ impl SimStatus {
             SimStatus::Slipped { .. } => "slipped",
             SimStatus::Dropped { .. } => "dropped",
             SimStatus::Interrupted => "interrupted",
+            SimStatus::Infeasible { .. } => "infeasible",
         }
     }
 }
@@ -206,6 +215,33 @@ pub struct SimSummary {
 }
 
 impl SimSummary {
+    /// The summary of a run of `grasp` on `task` before its first step.
+    fn before(setup: &Setup, task: &Task, grasp: &Grasp, dt: f64) -> SimSummary {
+        SimSummary {
+            task: task.name.clone(),
+            grasp: grasp.number,
+            label: grasp.label.clone(),
+            status: SimStatus::Ok,
+            steps: 0,
+            dt,
+            max_tracking_error: 0.0,
+            max_object_error: 0.0,
+            final_object_error: f64::NAN,
+            rms_tau_diff: vec![],
+            max_tau_diff: vec![],
+            rel_rms_tau_diff: vec![],
+            saturation_steps: 0,
+            replay_max: 0.0,
+            replay_rms: 0.0,
+            grasp_offset: [f64::NAN; 3],
+            grasp_model: setup.scene.gripper.model,
+            max_slip_mm: None,
+            max_slip_deg: None,
+            grip_margin: None,
+            grip_agrees: None,
+        }
+    }
+
     /// Set the run's analytic grip margin (a friction grasp's; other runs keep
     /// `None`) and whether the simulation agrees with its prediction.
     pub fn compare_grip(&mut self, margin: Option<f64>) {
@@ -259,32 +295,31 @@ struct Tally {
     first_saturation: Option<(f64, String)>,
 }
 
+/// [`simulate_run`] of a grasp the scene's gripper can take: with
+/// `clearance` given (a scene with a `[gripper]`), a grasp that `pareto`'s
+/// geometry check rejects ([`check_grasp_geometry`]) is not
+/// simulated, and its status says why (`infeasible`): in the simulation the
+/// pads do not collide with the table, and a welded grasp has no fingers, so
+/// such a run would look held.
+pub fn simulate_feasible(
+    setup: &Setup,
+    clearance: Option<&TableClearance>,
+    task: &Task,
+    grasp: &Grasp,
+    opts: &SimOptions,
+) -> Result<SimResult, Error> {
+    if let Some(rejection) = clearance.and_then(|c| check_grasp_geometry(setup, c, grasp)) {
+        let mut summary = SimSummary::before(setup, task, grasp, opts.world.dt);
+        summary.status = SimStatus::Infeasible { reason: rejection.describe() };
+        return Ok(SimResult { summary, phases: vec![], log: vec![] });
+    }
+    simulate_run(setup, task, grasp, opts)
+}
+
 /// Simulate one run.
 pub fn simulate_run(setup: &Setup, task: &Task, grasp: &Grasp, opts: &SimOptions) -> Result<SimResult, Error> {
     let dt = opts.world.dt;
-    let mut summary = SimSummary {
-        task: task.name.clone(),
-        grasp: grasp.number,
-        label: grasp.label.clone(),
-        status: SimStatus::Ok,
-        steps: 0,
-        dt,
-        max_tracking_error: 0.0,
-        max_object_error: 0.0,
-        final_object_error: f64::NAN,
-        rms_tau_diff: vec![],
-        max_tau_diff: vec![],
-        rel_rms_tau_diff: vec![],
-        saturation_steps: 0,
-        replay_max: 0.0,
-        replay_rms: 0.0,
-        grasp_offset: [f64::NAN; 3],
-        grasp_model: setup.scene.gripper.model,
-        max_slip_mm: None,
-        max_slip_deg: None,
-        grip_margin: None,
-        grip_agrees: None,
-    };
+    let mut summary = SimSummary::before(setup, task, grasp, dt);
     if interrupt::requested() {
         summary.status = SimStatus::Interrupted;
         return Ok(SimResult { summary, phases: vec![], log: vec![] });

@@ -11,9 +11,10 @@ use super::{drawn, pretty, write_figure, Console, Prepared, RunSet, Shard, Study
 use crate::error::{BadInput, Failure, Interrupted, StudyResult};
 use crate::export::{csv, markdown, plots};
 use crate::output::{write_atomic, write_bytes};
+use crate::pipeline::feasibility::TableClearance;
 use crate::pipeline::{evaluate_run, Inputs, RunResult, RunStatus};
 use crate::record::{write_recording, RecordingInputs};
-use crate::sim::{simulate_run, SimOptions, SimStatus, SimSummary, TorqueTrace};
+use crate::sim::{simulate_feasible, SimOptions, SimStatus, SimSummary, TorqueTrace};
 
 /// Everything that decides `simulate`'s outputs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -153,13 +154,15 @@ pub(crate) fn simulate_all(
     let visuals = if outputs.record { Some(inputs.visuals(&outputs.mesh_path)) } else { None };
     let setup = &inputs.setup;
     let pairs = inputs.pairs();
+    // With a hand in the scene, grasps it cannot take are not simulated (as pareto rejects them).
+    let clearance = setup.scene.has_gripper.then(|| TableClearance::new(setup));
     selected
         .par_iter()
         .enumerate()
         .map(|(i, &unit)| -> StudyResult<Simulated> {
             let (t, g) = pairs[unit];
             let (task, grasp) = (&inputs.tasks[t], &inputs.grasps[g]);
-            let r = simulate_run(setup, task, grasp, &SimOptions::default())?;
+            let r = simulate_feasible(setup, clearance.as_ref(), task, grasp, &SimOptions::default())?;
             let stem = inputs.stem(&task.name, grasp);
             if !r.log.is_empty() {
                 if outputs.step_logs {
