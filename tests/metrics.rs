@@ -95,6 +95,9 @@ fn tov_a2_at_singularities() {
         1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0,
     ]);
     assert_eq!(tov_a2(&j3, &Vector6::new(0.0, 0.0, 0.0, 1.0, 0.0, 0.0)), 0.0);
+    // Half in its range, half out (x and ωx): no joint speed moves the tool along it, so 0,
+    // not the 2 that the part in the range alone would give (docs/checks.md).
+    assert_eq!(tov_a2(&j3, &Vector6::new(1.0, 0.0, 0.0, 1.0, 0.0, 0.0)), 0.0);
     assert!((tov_a2(&j3, &Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0)) - 1.0).abs() < 1e-12);
     assert_eq!(tov_a2(&j3, &Vector6::zeros()), 0.0);
     // Effective mass: infinite along a direction the arm cannot yield in, never NaN.
