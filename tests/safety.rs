@@ -96,7 +96,9 @@ fn the_task_slowed_to_its_safe_time_meets_every_limit() {
         let r = evaluate_run(&setup, task, &setup.scene.grasps[g]).unwrap();
         let safe = r.metrics.as_ref().unwrap().safe_time;
         let c = safe / task.duration();
-        assert!(c > 0.0);
+        // Checked before the slowed run is made: with an infinite safe time (a v_max of 0) that
+        // run would have infinitely many waypoints, and the test would hang instead of failing.
+        assert!(c > 0.0 && c.is_finite(), "task {} grasp {}: safe time {safe} s", t + 1, g + 1);
         let mut slow = task.clone();
         slow.sample_rate /= c;
         for s in &mut slow.segments {
