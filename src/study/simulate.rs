@@ -57,6 +57,8 @@ pub struct Simulated {
     pub trace: Option<TorqueTrace>,
     /// A recording of it was written.
     pub recorded: bool,
+    /// Its step log was written.
+    pub step_logged: bool,
 }
 
 /// `simulate` ready to run.
@@ -128,10 +130,11 @@ impl Study for Simulation {
             text.push_str(&markdown::grip_agreement_line(&a));
             text.push('\n');
         }
-        if self.base.request.outputs.step_logs {
+        // A grasp the hand cannot take has no steps, so nothing of its own was written.
+        if simulated.step_logged {
             text.push_str(&format!("wrote {}\n", out.join("sim").join(format!("{stem}.csv")).display()));
         }
-        if self.base.request.outputs.record {
+        if simulated.recorded {
             text.push_str(&format!("wrote {}\n", out.join(format!("{stem}.mcap")).display()));
         }
         console.say(&text);
@@ -175,7 +178,13 @@ pub(crate) fn simulate_all(
             }
             progress();
             let trace = (r.summary.status == SimStatus::Ok && !r.log.is_empty()).then(|| r.torque_trace(10));
-            Ok(Simulated { summary: r.summary, trace, recorded: outputs.record && !r.log.is_empty() })
+            let stepped = !r.log.is_empty();
+            Ok(Simulated {
+                summary: r.summary,
+                trace,
+                recorded: outputs.record && stepped,
+                step_logged: outputs.step_logs && stepped,
+            })
         })
         .collect()
 }
