@@ -462,3 +462,17 @@ fn the_standard_deviation_survives_a_large_mean() {
     assert!((mean - 100_000_000.925).abs() < 1e-7, "{mean}");
     assert!((std / 0.684_957_423_190_704_5 - 1.0).abs() < 1e-12, "{std}");
 }
+
+/// CVaR over its whole range, by the definition's integral done by hand on
+/// {4, 1, 3, 2}: at α = 0 the mean; at α = 0.6 the step quantile function is 3
+/// on (0.6, 0.75] and 4 on (0.75, 1], so (3·0.15 + 4·0.25)/0.4 = 3.625; at α = 1
+/// (its limit, reached by the clamp below 1) the largest sample; outside [0, 1]
+/// clamped to the ends. The golden values hold α = 0.9 only.
+#[test]
+fn cvar_over_its_range_by_hand() {
+    let x = [4.0, 1.0, 3.0, 2.0];
+    for (alpha, want) in [(0.0, 2.5), (-0.5, 2.5), (0.6, 3.625), (0.75, 4.0), (1.0, 4.0), (1.5, 4.0)] {
+        let got = cvar(&x, alpha);
+        assert!((got - want).abs() < 1e-9, "α = {alpha}: {got}, by hand {want}");
+    }
+}
