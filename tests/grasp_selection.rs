@@ -237,22 +237,6 @@ fn sweep_simulates_only_what_the_hand_can_take() {
     assert!(stdout.contains(&format!("infeasible, not simulated: {}", pareto[0].2)), "{stdout}");
     assert!(!stdout.contains("wrote"), "nothing was written:\n{stdout}");
     // (The output folders are made before the run; they hold no file.)
-    let files: Vec<_> = walkdir(&out).into_iter().filter(|p| p.is_file()).collect();
+    let files: Vec<String> = common::files_under(&out).into_keys().collect();
     assert!(files.is_empty(), "{files:?}");
-}
-
-/// Every path under `dir` (none when it does not exist).
-fn walkdir(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
-    let mut paths = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).into_iter().flatten().flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                stack.push(p.clone());
-            }
-            paths.push(p);
-        }
-    }
-    paths
 }

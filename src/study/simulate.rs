@@ -167,7 +167,9 @@ pub(crate) fn simulate_all(
             let (task, grasp) = (&inputs.tasks[t], &inputs.grasps[g]);
             let r = simulate_feasible(setup, clearance.as_ref(), task, grasp, &SimOptions::default())?;
             let stem = inputs.stem(&task.name, grasp);
-            if !r.log.is_empty() {
+            // A grasp the hand cannot take (or a run interrupted before its first step) has no steps.
+            let stepped = !r.log.is_empty();
+            if stepped {
                 if outputs.step_logs {
                     write_atomic(&out.join("sim").join(format!("{stem}.csv")), |w| csv::sim_steps(w, &joints, &r))?;
                 }
@@ -177,8 +179,7 @@ pub(crate) fn simulate_all(
                 }
             }
             progress();
-            let trace = (r.summary.status == SimStatus::Ok && !r.log.is_empty()).then(|| r.torque_trace(10));
-            let stepped = !r.log.is_empty();
+            let trace = (r.summary.status == SimStatus::Ok && stepped).then(|| r.torque_trace(10));
             Ok(Simulated {
                 summary: r.summary,
                 trace,
