@@ -1,5 +1,5 @@
 //! Ctrl-C and SIGTERM in every long-running command (issue 12): each stops
-//! soon after the signal (under 2 s here; 0.01-0.5 s on an idle machine, while a
+//! soon after the signal (under 2 s here; 0.01-0.45 s on a quiet machine, while a
 //! command that ignored it would run on for 4 s or more), exits 130, leaves no `.tmp` and no partial
 //! per-run file, and (evaluate, sweep) writes a summary listing every run with
 //! its status and `"interrupted": true`. One test, the commands in sequence, so
@@ -170,8 +170,8 @@ fn every_long_command_stops_soon_after_the_signal() {
     latencies.push(("sweep", t));
 
     eprintln!("seconds from the signal to the exit: {latencies:?}");
-    // evaluate and sweep write their summaries and figures after the signal: 0.35-0.45 s on an
-    // idle 2-core machine, up to 1.04 s seen with a cargo-mutants run beside the suite. The
+    // evaluate and sweep write their summaries and figures after the signal: 0.33 s on an idle
+    // 2-core machine, 0.35-0.45 s with a nice-19 job beside, up to 1.04 s seen with a cargo-mutants run beside the suite. The
     // bound is 2 s so that a loaded machine does not fail the test; it still fails a command
     // that ignores the signal (the slow task's other nine runs take 4 s or more).
     for (what, t) in latencies {
