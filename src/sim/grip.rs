@@ -41,7 +41,7 @@ use crate::error::Error;
 use crate::model::{Chain, Payload};
 use crate::pipeline::Setup;
 use crate::planning::Grasp;
-use crate::spatial::Pose;
+use crate::spatial::{Pose, SpatialInertia};
 
 /// Settings of the friction grasp's simulation.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -135,12 +135,6 @@ pub(crate) struct FrictionGrip {
     pub(crate) dropped_at: Option<f64>,
 }
 
-/// A solid box's inertia about its centre (kg·m²).
-fn box_inertia(mass: f64, size: [f64; 3]) -> Matrix3<f64> {
-    let [a, b, c] = size.map(|x| x * x);
-    Matrix3::from_diagonal(&Vector3::new(b + c, a + c, a + b)) * (mass / 12.0)
-}
-
 impl FrictionGrip {
     /// The fingers of `setup`'s gripper and the arm without them; errors name a
     /// `finger_links` entry that is not a link carried by the tool's body.
@@ -174,7 +168,11 @@ impl FrictionGrip {
                 let i = parts.iter().map(|p| p.inertia_com()).sum::<Matrix3<f64>>() / parts.len() as f64;
                 (arm, m, tool_rot.matrix().transpose() * i * tool_rot.matrix())
             }
-            None => (chain.clone(), g.finger_mass, box_inertia(g.finger_mass, g.finger)),
+            None => (
+                chain.clone(),
+                g.finger_mass,
+                SpatialInertia::uniform_box(g.finger_mass, Vector3::from(g.finger)).inertia_com(),
+            ),
         };
         let (pad, pad_z) = g.pad_box();
         let patch = setup.pad_patch(grasp);
@@ -359,5 +357,28 @@ impl GripAgreement {
             }
         }
         any.then_some(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The centring force is the spring and damper on the fingers' midpoint
+    /// `m = (d₊ − d₋)/2` the module's doc gives: 1 N at 5 mm (200 N/m), none
+    /// when the fingers are balanced, equal and opposite on the two fingers'
+    /// own coordinates, and the damper on `ṁ` alone.
+    #[test]
+    fn the_centring_force_is_the_midpoint_spring_and_damper() {
+        // Balanced, whatever the opening and the closing speed.
+        for (d, v) in [(0.02, -0.05), (0.04, 0.0), (0.0, 0.1)] {
+            assert_eq!(FrictionGrip::centring([(d, v), (d, v)]), [0.0, 0.0]);
+        }
+        // Midpoint 5 mm towards +y (d₊ 25 mm, d₋ 15 mm), at rest: 1 N back.
+        let [f, g] = FrictionGrip::centring([(0.025, 0.0), (0.015, 0.0)]);
+        assert!((f + 1.0).abs() < 1e-12 && (g - 1.0).abs() < 1e-12, "{f} {g}");
+        // Midpoint moving at 0.1 m/s (the fingers at ±0.1 m/s), centred: the damper's 0.5 N·s/m.
+        let [f, g] = FrictionGrip::centring([(0.02, 0.1), (0.02, -0.1)]);
+        assert!((f + 0.05).abs() < 1e-12 && (g - 0.05).abs() < 1e-12, "{f} {g}");
     }
 }
