@@ -130,3 +130,88 @@ fn simulation_follows_the_analytic_trajectory() {
     }
     assert!(worst <= 1e-6, "analytic and simulated references differ by {worst:e} rad");
 }
+
+/// The references of a whole pick and place (task 2, grasp 6), checked without
+/// the code that made them: the control steps are contiguous in time (one per
+/// `dt`, as many as the scene's phase durations add up to), each phase starts
+/// where the scene says, the velocities and accelerations are the central
+/// differences of the positions and velocities (so no phase boundary jumps),
+/// the arm is at rest at the start, through both holds and at the end, and the
+/// tool stands where the scene puts it: at the grasp when the hold starts, the
+/// pre-grasp height above it along the approach axis when the descent starts,
+/// moved by the task's net translation (−0.35 m in y, from tasks/task2.toml's
+/// segments) at the release, and as high above that at the end of the retreat.
+#[test]
+fn references_are_smooth_and_reach_the_grasp_and_the_place() {
+    use nalgebra::{Translation3, Vector3};
+    use postgrasp::kinematics::frame_placement;
+    use postgrasp::model::Data;
+    let s = setup();
+    let task = task(2);
+    let g = &s.scene.grasps[5];
+    let dt = SimOptions::default().world.dt;
+    let r = postgrasp::sim::references::references(&s, &task, g, dt).unwrap();
+    let t = &s.scene.timing;
+    let n_of = |secs: f64| (secs / dt).round() as usize;
+    let task_steps = n_of(task.duration());
+    assert_eq!(r.grasp_start, n_of(t.approach + t.descend), "grasp hold starts");
+    assert_eq!(r.task_start, r.grasp_start + n_of(t.hold), "task starts");
+    assert_eq!(r.release_start, r.task_start + task_steps, "release starts");
+    assert_eq!(r.steps.len(), r.release_start + n_of(t.hold) + n_of(t.retreat) + 1, "retreat ends");
+    let names: Vec<&str> = r.phases.iter().map(String::as_str).collect();
+    assert_eq!(names, ["approach", "descend", "grasp", "lift", "move", "place", "release", "retreat"]);
+    // Each phase starts where the scene's and the task's durations say.
+    let starts = [
+        0.0,
+        t.approach,
+        t.approach + t.descend,
+        t.approach + t.descend + t.hold,
+        t.approach + t.descend + t.hold + 1.5,
+        t.approach + t.descend + t.hold + 4.5,
+        t.approach + t.descend + t.hold + task.duration(),
+        t.approach + t.descend + 2.0 * t.hold + task.duration(),
+    ];
+    for (p, &t0) in starts.iter().enumerate() {
+        let k = n_of(t0);
+        assert_eq!(r.steps[k].phase, p, "step {k} ({t0} s) is in phase {}", names[p]);
+        assert!(k == 0 || r.steps[k - 1].phase == p - 1, "step {} is still in phase {}", k - 1, names[p - 1]);
+    }
+    // Derivatives against central differences, across every phase boundary.
+    let (mut dv, mut da, mut vmax, mut amax) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    for k in 1..r.steps.len() - 1 {
+        let (a, b, c) = (&r.steps[k - 1], &r.steps[k], &r.steps[k + 1]);
+        for j in 0..b.q.len() {
+            dv = dv.max(((c.q[j] - a.q[j]) / (2.0 * dt) - b.v[j]).abs());
+            da = da.max(((c.v[j] - a.v[j]) / (2.0 * dt) - b.a[j]).abs());
+            vmax = vmax.max(b.v[j].abs());
+            amax = amax.max(b.a[j].abs());
+        }
+    }
+    eprintln!(
+        "central differences: v off by {dv:e} rad/s (|v| <= {vmax:.3}), a off by {da:e} rad/s² (|a| <= {amax:.3})"
+    );
+    assert!(dv <= 1e-5 * vmax && da <= 1e-2 * amax, "v off by {dv:e}, a off by {da:e}");
+    let at_rest = |k: usize| r.steps[k].v.iter().chain(&r.steps[k].a).all(|x| x.abs() <= 1e-9);
+    for k in [0, r.grasp_start, r.task_start - 1, r.release_start, r.steps.len() - 1] {
+        assert!(at_rest(k), "step {k} is not at rest: {:?}", r.steps[k]);
+    }
+    // Where the tool is.
+    let mut data = Data::new(&s.chain);
+    let mut tool = |k: usize| frame_placement(&s.chain, &mut data, &r.steps[k].q, s.frame);
+    let grasp = s.scene.object.base_from_object * g.object_from_grasp;
+    let up = Translation3::new(0.0, 0.0, -s.scene.pregrasp_height);
+    let place = Translation3::from(Vector3::new(0.0, -0.35, 0.0)) * grasp;
+    let close = |a: &postgrasp::spatial::Pose, b: &postgrasp::spatial::Pose| {
+        (a.translation.vector - b.translation.vector).norm() + (a.rotation.inverse() * b.rotation).angle()
+    };
+    let wanted = [
+        (n_of(t.approach), grasp * up, "descent's start"),
+        (r.grasp_start, grasp, "grasp"),
+        (r.release_start, place, "release"),
+        (r.steps.len() - 1, place * up, "retreat's end"),
+    ];
+    for (k, want, what) in wanted {
+        let got = tool(k);
+        assert!(close(&got, &want) <= 1e-6, "{what} (step {k}): tool at {got:?}, wanted {want:?}");
+    }
+}
