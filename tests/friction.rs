@@ -2,7 +2,8 @@
 //! closed forms and the analytic grip model, the pad forces against the object's
 //! momentum balance, the analytic prediction against the simulated status on the
 //! paper's 30 runs, the arm's torques against inverse dynamics while the object
-//! is held, and determinism.
+//! is held, the recorded slip and the slip status against the pose in the hand
+//! recomputed from the logs, and determinism.
 
 mod common;
 
@@ -15,6 +16,12 @@ use rayon::prelude::*;
 /// `scenes/paper_friction.toml` with one grasp `y` from the CoM along the top
 /// edge, squeeze `force` and pad friction `mu`.
 fn scene_with(y: f64, force: f64, mu: f64) -> Setup {
+    tilted(y, force, mu, 0.0)
+}
+
+/// [`scene_with`], the grasp tilted by `tilt` (rad) about its closing axis
+/// (the pads stay flat on the box's faces; the approach leans towards −y).
+fn tilted(y: f64, force: f64, mu: f64, tilt: f64) -> Setup {
     let text = std::fs::read_to_string(repo("scenes/paper_friction.toml")).unwrap();
     let mut out = String::new();
     for line in text.lines() {
@@ -24,6 +31,10 @@ fn scene_with(y: f64, force: f64, mu: f64) -> Setup {
             "y_first" | "y_last" => format!("{key} = {y}"),
             "force" => format!("force = {force}"),
             "friction" => format!("friction = {mu}"),
+            // Rz(π/2)·Rx(π)·Ry(tilt) = Rz(π/2)·Ry(−tilt)·Rx(π).
+            "rpy" if tilt != 0.0 && line.contains("3.141592653589793") => {
+                format!("rpy = [3.141592653589793, {}, 1.5707963267948966]", -tilt)
+            }
             _ => line.to_string(),
         };
         out.push_str(&line);
@@ -185,22 +196,15 @@ fn the_grip_margin_predicts_the_simulated_grasps() {
     eprintln!("{agree} of {eligible} agree ({held} held, {slipped} slipped); disagreements: {disagreements:?}");
 }
 
-/// The slip the run records (per step and its maximum) equals an independent
-/// measure: the object's pose in the hand recomputed from the logged object
-/// pose and the tool pose by the analytic forward kinematics of the logged
-/// joint positions, at the pads' contact centre, against the pose at the
-/// task's start. The grasp at the CoM with 0.8 of the squeeze it needs slides
-/// by centimetres on the slow lift (50 mm measured; the two measures agree to
-/// 1e-12 mm), so a measure off by any factor fails.
-#[test]
-fn the_recorded_slip_equals_the_pose_in_the_hand_from_the_logs() {
+/// The object's slip in the hand at every task step `k` of a friction run,
+/// measured without the run's own slip code: its pose in the hand recomputed
+/// from the logged object pose and the tool pose by the analytic forward
+/// kinematics of the logged joint positions, against the pose at the task's
+/// start: `(k, mm, deg)`, the displacement of the object's point that was at the
+/// pads' contact centre and the rotation angle.
+fn slip_from_poses(s: &Setup, task: &Task, r: &postgrasp::sim::SimResult) -> Vec<(usize, f64, f64)> {
     use postgrasp::kinematics::frame_placement;
     use postgrasp::model::Data;
-    let mu = 0.5;
-    let need = analytic(0.0, mu);
-    let s = scene_with(0.0, 0.8 * need, mu);
-    let task = slow_lift();
-    let r = simulate_run(&s, &task, &s.scene.grasps[0], &SimOptions::default()).unwrap();
     let names: Vec<&str> = task.segments.iter().map(|g| g.name.as_str()).collect();
     let in_task: Vec<usize> =
         (0..r.log.len()).filter(|&k| names.contains(&r.phases[r.log[k].phase].as_str())).collect();
@@ -214,10 +218,28 @@ fn the_recorded_slip_equals_the_pose_in_the_hand_from_the_logs() {
     let mut in_hand =
         |k: usize| frame_placement(&s.chain, &mut data, &r.log[k + 1].q, s.frame).inverse() * r.log[k].base_from_object;
     let x0 = in_hand(first - 1);
+    (first..=last.min(r.log.len() - 2))
+        .map(|k| {
+            let x = in_hand(k);
+            let mm = ((x * (x0.inverse() * point)) - point).norm() * 1e3;
+            (k, mm, (x0.inverse() * x).rotation.angle().to_degrees())
+        })
+        .collect()
+}
+
+/// The slip the run records (per step and its maximum) equals the one
+/// [`slip_from_poses`] measures. The grasp at the CoM with 0.8 of the squeeze
+/// it needs slides by centimetres on the slow lift (50 mm measured; the two
+/// measures agree to 1e-12 mm), so a measure off by any factor fails.
+#[test]
+fn the_recorded_slip_equals_the_pose_in_the_hand_from_the_logs() {
+    let mu = 0.5;
+    let need = analytic(0.0, mu);
+    let s = scene_with(0.0, 0.8 * need, mu);
+    let task = slow_lift();
+    let r = simulate_run(&s, &task, &s.scene.grasps[0], &SimOptions::default()).unwrap();
     let (mut worst, mut max_slip) = (0.0f64, 0.0f64);
-    for k in first..last.min(r.log.len() - 2) {
-        let x = in_hand(k);
-        let mm = ((x * (x0.inverse() * point)) - point).norm() * 1e3;
+    for (k, mm, _) in slip_from_poses(&s, &task, &r) {
         let logged = r.log[k].grip.as_ref().unwrap().slip_mm;
         worst = worst.max((mm - logged).abs());
         max_slip = max_slip.max(mm);
@@ -227,6 +249,66 @@ fn the_recorded_slip_equals_the_pose_in_the_hand_from_the_logs() {
     assert!(worst < 1e-6 * max_slip.max(1.0), "recorded slip off the pose-based measure by {worst} mm");
     let summary = r.summary.max_slip_mm.unwrap();
     assert!((summary - max_slip).abs() <= 1e-6 * max_slip, "max_slip_mm {summary} vs {max_slip} from the poses");
+}
+
+/// A run's slip status is when the slip measured from the poses
+/// ([`slip_from_poses`]) first went beyond 2 mm or 3° (the default thresholds),
+/// whichever came first, with that measure's maxima, and the rotation it
+/// records at every step is that measure's. The runs lose their grip in
+/// different ways: at the CoM on a quick lift (0.05 m in 0.6 s, 0.97 of the
+/// squeeze it needs) the box slides 6.4 mm down the pads and stops (only the
+/// translation crosses); 0.12 m off the CoM on the slow lift the box turns
+/// between the pads (the rotation crosses first). A top-down grasp's rotation
+/// in the hand is a half-turn, for which a rotation measured the wrong way round
+/// (x₀⁻¹·x⁻¹ for x₀⁻¹·x) has the same angle; two grasps tilted 0.3 rad about
+/// the closing axis are not, one held (no crossing) and one turning.
+#[test]
+fn the_slip_status_is_the_first_crossing_of_either_threshold() {
+    let mu = 0.5;
+    let quick = "description = \"quick lift\"\nsample_rate = 50.0\n[[segments]]\nname = \"lift\"\ntranslation = [0.0, 0.0, 0.05]\nduration = 0.6\ntime_law = \"minimum_jerk\"\n";
+    let quick = Task::from_toml(quick, "quick_lift", "quick lift").unwrap();
+    // (task, grasp y, share of the squeeze needed, tilt, which crosses first: "mm", "deg" or "")
+    let cases = [
+        (&quick, 0.0, 0.97, 0.0, "mm"),
+        (&slow_lift(), 0.12, 0.8, 0.0, "deg"),
+        (&slow_lift(), 0.0, 1.5, 0.3, ""),
+        (&slow_lift(), 0.12, 0.8, 0.3, "deg"),
+    ];
+    for (task, y, share, tilt, first) in cases {
+        let ctx = format!(
+            "grasp {y} m off the CoM, tilted {tilt} rad, {share} of the squeeze needed on the {}",
+            task.description
+        );
+        let s = tilted(y, 1.0, mu, tilt);
+        let need = evaluate_run(&s, task, &s.scene.grasps[0]).unwrap().metrics.unwrap().grip_force_max.unwrap();
+        let s = tilted(y, share * need, mu, tilt);
+        let r = simulate_run(&s, task, &s.scene.grasps[0], &SimOptions::default()).unwrap();
+        let slip = slip_from_poses(&s, task, &r);
+        for &(k, _, deg) in &slip {
+            let logged = r.log[k].grip.as_ref().unwrap().slip_deg;
+            assert!((deg - logged).abs() <= 1e-5, "{ctx}: step {k} recorded {logged}° in the hand, the poses {deg}°");
+        }
+        let crossing = |f: &dyn Fn(f64, f64) -> bool| slip.iter().find(|&&(_, mm, deg)| f(mm, deg)).map(|&(k, ..)| k);
+        let (by_mm, by_deg) = (crossing(&|mm, _| mm > 2.0), crossing(&|_, deg| deg > 3.0));
+        let crossed = match (by_mm, by_deg) {
+            (Some(a), Some(b)) if a < b => "mm",
+            (Some(_), None) => "mm",
+            (_, Some(_)) => "deg",
+            (None, None) => "",
+        };
+        assert_eq!(crossed, first, "{ctx}: crosses 2 mm at step {by_mm:?}, 3° at {by_deg:?}");
+        assert!(slip.iter().all(|&(_, mm, _)| mm < 50.0), "{ctx}: the object should stay in the hand");
+        let (max_mm, max_deg) = slip.iter().fold((0.0f64, 0.0f64), |m, &(_, mm, deg)| (m.0.max(mm), m.1.max(deg)));
+        match (by_mm.into_iter().chain(by_deg).min(), &r.summary.status) {
+            (None, SimStatus::Ok | SimStatus::Misplaced { .. }) => {}
+            (Some(k), SimStatus::Slipped { time, max_mm: mm, max_deg: deg }) => {
+                // Step k's slip is tracked at the end of the step, t_k + dt.
+                assert!((time - (r.log[k].t + r.summary.dt)).abs() < 1e-9, "{ctx}: slipped at {time} s, step {k}");
+                assert!((mm - max_mm).abs() <= 1e-6 * max_mm && (deg - max_deg).abs() <= 1e-5, "{ctx}: {mm} mm {deg}°");
+            }
+            (k, status) => panic!("{ctx}: first crossing at step {k:?}, status {status:?}"),
+        }
+    }
 }
 
 /// Two friction runs give identical logs, pad forces and slip included.

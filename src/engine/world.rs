@@ -231,6 +231,35 @@ impl SimWorld {
         }
     }
 
+    /// The arm's joint-space mass matrix at the current configuration as
+    /// rapier's multibody assembles it from its links' own mass properties (the
+    /// fingers' links included, their joints held), in the chain's joint order:
+    /// `M` without the step's damping, springs and Coriolis terms. `None`
+    /// without a multibody, when a joint is not one of its degrees of freedom,
+    /// or before the first step (rapier gives the links their world mass
+    /// properties there: until then the matrix is singular).
+    pub fn mass_matrix(&mut self) -> Option<nalgebra::DMatrix<f64>> {
+        let links = &self.world.multibody_joints;
+        let ids: Option<Vec<usize>> = self.arm.iter().map(|h| links.rigid_body_link(*h).map(|l| l.id)).collect();
+        let ids = ids?;
+        // The bodies' poses and world-frame mass properties at the current coordinates.
+        self.sync_bodies();
+        let bodies = &self.world.bodies;
+        let (mb, _) = self.world.multibody_joints.get_mut(MultibodyJointHandle(self.arm[0].0))?;
+        // Reassembles M at dt = 0 (no damping, spring or Coriolis terms) and factorises it.
+        mb.dof_inverse_inertia(bodies);
+        let n = mb.ndofs();
+        let lu = mb.inv_augmented_mass();
+        let mut m_inv = nalgebra::DMatrix::<f64>::identity(n, n);
+        if lu.l().nrows() != n || !lu.solve_mut(&mut m_inv) {
+            return None;
+        }
+        let m = m_inv.try_inverse()?;
+        let dofs: Option<Vec<usize>> = ids.iter().map(|&id| mb.link(id).map(|l| l.assembly_id())).collect();
+        let dofs = dofs?;
+        Some(nalgebra::DMatrix::from_fn(dofs.len(), dofs.len(), |i, j| m[(dofs[i], dofs[j])]))
+    }
+
     /// Joint positions and velocities of the arm.
     #[must_use]
     pub fn state(&self) -> (Vec<f64>, Vec<f64>) {

@@ -381,4 +381,45 @@ mod tests {
         let [f, g] = FrictionGrip::centring([(0.02, 0.1), (0.02, -0.1)]);
         assert!((f + 0.05).abs() < 1e-12 && (g - 0.05).abs() < 1e-12, "{f} {g}");
     }
+
+    /// The controller's model of arm + fingers is the simulated plant: its CRBA
+    /// mass matrix equals the one rapier's multibody assembles from the arm's
+    /// and the finger bodies' own mass properties (measured 2.5e-15 of the
+    /// largest entry), on the shipped friction scene's Baxter with the fingers
+    /// from its URDF's links and with box fingers of `finger_mass`, at the start
+    /// posture and away from it, the hand open. The fingers' masses sit
+    /// symmetric about the tool axis, so a finger placed wrong (its CoM at
+    /// `d - w/2` instead of `d + w/2` from the tool axis: 6e-5) moves no CoM and
+    /// no gravity torque: only this inertia shows it.
+    #[test]
+    fn the_controllers_model_has_the_simulated_mass_matrix() {
+        use crate::dynamics::crba;
+        use crate::engine::WorldOptions;
+        use crate::model::Data;
+        use crate::planning::Scene;
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+        let text = std::fs::read_to_string(dir.join("paper_friction.toml")).unwrap();
+        let boxes: String = text.lines().filter(|l| !l.starts_with("finger_links")).map(|l| format!("{l}\n")).collect();
+        for (what, text) in [("URDF fingers", text.as_str()), ("box fingers", boxes.as_str())] {
+            let setup = Setup::new(Scene::from_toml(text, what, Some(dir.clone())).unwrap(), None).unwrap();
+            let grip = FrictionGrip::new(&setup, &setup.scene.grasps[4], FrictionSettings::default()).unwrap();
+            let props = crate::sim::scene_props(&setup, Some(grip.spec.clone()));
+            let away: Vec<f64> = setup.q_start.iter().enumerate().map(|(i, q)| q + 0.3 - 0.1 * i as f64).collect();
+            for q0 in [setup.q_start.clone(), away] {
+                let mut sim = SimWorld::new(&grip.arm, Some(&props), &q0, WorldOptions::default());
+                // rapier has the links' world mass properties from the first step on.
+                sim.step();
+                let plant = sim.mass_matrix().unwrap();
+                let (q, _) = sim.state();
+                let d = sim.finger_state().unwrap().map(|(d, _)| d);
+                let model = grip.model(&setup, d, None).unwrap();
+                let ours = crba(&model, &mut Data::new(&model), &q).clone();
+                let rel = (&plant - &ours).amax() / ours.amax();
+                assert!(
+                    rel <= 1e-12,
+                    "{what} at {q:?}: rapier's M differs from the model's by {rel:e} of its largest entry"
+                );
+            }
+        }
+    }
 }
