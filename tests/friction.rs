@@ -22,6 +22,11 @@ fn scene_with(y: f64, force: f64, mu: f64) -> Setup {
 /// [`scene_with`], the grasp tilted by `tilt` (rad) about its closing axis
 /// (the pads stay flat on the box's faces; the approach leans towards −y).
 fn tilted(y: f64, force: f64, mu: f64, tilt: f64) -> Setup {
+    shallow(y, force, mu, tilt, None)
+}
+
+/// [`tilted`], the tool frame `depth` (m) below the top face if given (0.05 in the scene).
+fn shallow(y: f64, force: f64, mu: f64, tilt: f64, depth: Option<f64>) -> Setup {
     let text = std::fs::read_to_string(repo("scenes/paper_friction.toml")).unwrap();
     let mut out = String::new();
     for line in text.lines() {
@@ -31,6 +36,7 @@ fn tilted(y: f64, force: f64, mu: f64, tilt: f64) -> Setup {
             "y_first" | "y_last" => format!("{key} = {y}"),
             "force" => format!("force = {force}"),
             "friction" => format!("friction = {mu}"),
+            "depth" if depth.is_some() => format!("depth = {}", depth.unwrap_or_default()),
             // Rz(π/2)·Rx(π)·Ry(tilt) = Rz(π/2)·Ry(−tilt)·Rx(π).
             "rpy" if tilt != 0.0 && line.contains("3.141592653589793") => {
                 format!("rpy = [3.141592653589793, {}, 1.5707963267948966]", -tilt)
@@ -261,27 +267,33 @@ fn the_recorded_slip_equals_the_pose_in_the_hand_from_the_logs() {
 /// between the pads (the rotation crosses first). A top-down grasp's rotation
 /// in the hand is a half-turn, for which a rotation measured the wrong way round
 /// (x₀⁻¹·x⁻¹ for x₀⁻¹·x) has the same angle; two grasps tilted 0.3 rad about
-/// the closing axis are not, one held (no crossing) and one turning.
+/// the closing axis are not, one held (no crossing) and one turning. With half
+/// the squeeze the box stays on the table and the hand rises past it: `dropped`
+/// when it is 50 mm in the hand, or, grasped 0.02 m below its top face (the pads
+/// leave it after 25 mm), at the 20th step in a row in which a pad touches nothing.
 #[test]
 fn the_slip_status_is_the_first_crossing_of_either_threshold() {
     let mu = 0.5;
     let quick = "description = \"quick lift\"\nsample_rate = 50.0\n[[segments]]\nname = \"lift\"\ntranslation = [0.0, 0.0, 0.05]\nduration = 0.6\ntime_law = \"minimum_jerk\"\n";
     let quick = Task::from_toml(quick, "quick_lift", "quick lift").unwrap();
-    // (task, grasp y, share of the squeeze needed, tilt, which crosses first: "mm", "deg" or "")
+    // (task, grasp y, share of the squeeze needed, tilt, depth, which crosses first: "mm", "deg" or "")
     let cases = [
-        (&quick, 0.0, 0.97, 0.0, "mm"),
-        (&slow_lift(), 0.12, 0.8, 0.0, "deg"),
-        (&slow_lift(), 0.0, 1.5, 0.3, ""),
-        (&slow_lift(), 0.12, 0.8, 0.3, "deg"),
+        (&quick, 0.0, 0.97, 0.0, None, "mm"),
+        (&slow_lift(), 0.12, 0.8, 0.0, None, "deg"),
+        (&slow_lift(), 0.0, 1.5, 0.3, None, ""),
+        (&slow_lift(), 0.12, 0.8, 0.3, None, "deg"),
+        (&slow_lift(), 0.0, 0.5, 0.0, None, "mm"),
+        (&slow_lift(), 0.0, 0.5, 0.0, Some(0.02), "mm"),
     ];
-    for (task, y, share, tilt, first) in cases {
+    for (task, y, share, tilt, depth, first) in cases {
         let ctx = format!(
-            "grasp {y} m off the CoM, tilted {tilt} rad, {share} of the squeeze needed on the {}",
+            "grasp {y} m off the CoM, {} m deep, tilted {tilt} rad, {share} of the squeeze needed on the {}",
+            depth.unwrap_or(0.05),
             task.description
         );
-        let s = tilted(y, 1.0, mu, tilt);
+        let s = shallow(y, 1.0, mu, tilt, depth);
         let need = evaluate_run(&s, task, &s.scene.grasps[0]).unwrap().metrics.unwrap().grip_force_max.unwrap();
-        let s = tilted(y, share * need, mu, tilt);
+        let s = shallow(y, share * need, mu, tilt, depth);
         let r = simulate_run(&s, task, &s.scene.grasps[0], &SimOptions::default()).unwrap();
         let slip = slip_from_poses(&s, task, &r);
         for &(k, _, deg) in &slip {
@@ -297,9 +309,23 @@ fn the_slip_status_is_the_first_crossing_of_either_threshold() {
             (None, None) => "",
         };
         assert_eq!(crossed, first, "{ctx}: crosses 2 mm at step {by_mm:?}, 3° at {by_deg:?}");
-        assert!(slip.iter().all(|&(_, mm, _)| mm < 50.0), "{ctx}: the object should stay in the hand");
+        // Dropped: 50 mm in the hand, or a pad touching nothing for 20 steps in a row.
+        let mut streak = 0;
+        let lost = slip.iter().find(|&&(k, ..)| {
+            let pads = &r.log[k].grip.as_ref().unwrap().pads;
+            streak = if pads.iter().any(|p| p.points == 0) { streak + 1 } else { 0 };
+            streak >= 20
+        });
+        let drop = crossing(&|mm, _| mm > 50.0).into_iter().chain(lost.map(|&(k, ..)| k)).min();
         let (max_mm, max_deg) = slip.iter().fold((0.0f64, 0.0f64), |m, &(_, mm, deg)| (m.0.max(mm), m.1.max(deg)));
         match (by_mm.into_iter().chain(by_deg).min(), &r.summary.status) {
+            _ if drop.is_some() => match r.summary.status {
+                SimStatus::Dropped { time } => {
+                    let k = drop.unwrap_or_default();
+                    assert!((time - (r.log[k].t + r.summary.dt)).abs() < 1e-9, "{ctx}: dropped at {time} s, step {k}");
+                }
+                ref status => panic!("{ctx}: dropped at step {drop:?}, status {status:?}"),
+            },
             (None, SimStatus::Ok | SimStatus::Misplaced { .. }) => {}
             (Some(k), SimStatus::Slipped { time, max_mm: mm, max_deg: deg }) => {
                 // Step k's slip is tracked at the end of the step, t_k + dt.
