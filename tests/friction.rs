@@ -10,7 +10,7 @@ mod common;
 use common::repo;
 use postgrasp::pipeline::{evaluate_run, Setup};
 use postgrasp::planning::{Scene, Task};
-use postgrasp::sim::{simulate_run, SimOptions, SimStatus};
+use postgrasp::sim::{simulate_run, GripAgreement, SimOptions, SimStatus};
 use rayon::prelude::*;
 
 /// `scenes/paper_friction.toml` with one grasp `y` from the CoM along the top
@@ -170,6 +170,23 @@ fn the_grip_margin_predicts_the_simulated_grasps() {
     let (mut agree, mut eligible, mut held, mut slipped) = (0, 0, 0, 0);
     let mut disagreements = Vec::new();
     for (t, g, margin, r) in &runs {
+        let kept = match r.status {
+            SimStatus::Ok | SimStatus::Misplaced { .. } => Some(true),
+            SimStatus::Slipped { .. } | SimStatus::Dropped { .. } => Some(false),
+            _ => None,
+        };
+        // The reports' verdict: none for a run that saturated or diverged, or a
+        // margin in 0.8..1.2; otherwise whether `margin >= 1.2` predicted the hold.
+        let predicts = (!(0.8..1.2).contains(margin)).then_some(*margin >= 1.2);
+        let expected = match (kept, predicts) {
+            (Some(h), Some(p)) if r.saturation_steps == 0 => Some(h == p),
+            _ => None,
+        };
+        assert_eq!(GripAgreement::verdict(*margin, r), expected, "task {} grasp {g}: margin {margin}, {r:?}", t + 1);
+        // Had it saturated on the way and still held or slipped, it would not be compared
+        // (the runs that saturate here end `saturated` or `diverged`, so one is made).
+        let saturated = postgrasp::sim::SimSummary { saturation_steps: 1, ..r.clone() };
+        assert_eq!(GripAgreement::verdict(*margin, &saturated), None, "task {} grasp {g}, saturated", t + 1);
         let sim_holds = match r.status {
             SimStatus::Diverged { .. } => continue,
             _ if r.saturation_steps > 0 => continue,
