@@ -123,3 +123,53 @@ pub fn references(setup: &Setup, task: &Task, grasp: &Grasp, dt: f64) -> Result<
     push_trajectory(&mut steps, retreat_phase, &r, true);
     Ok(References { phases, steps, grasp_start, task_start, release_start })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::ik::Integrator;
+
+    /// At the control rate the flow takes the fewest substeps per control step
+    /// that are each no longer than one of the plan's substeps, found here by a
+    /// search over the counts, not by the module's formula; between 1 and the
+    /// plan's count, and every other setting as the plan has it.
+    #[test]
+    fn the_control_rate_flow_takes_the_fewest_substeps_no_longer_than_the_plans() {
+        fn never() -> bool {
+            false
+        }
+        // (plan substeps, plan rate in Hz, control step in s): none on a boundary,
+        // where the ceiling would turn on the last bit.
+        // By hand: dt / (1 / (rate * substeps)) rounded up, then capped: 0.1, 3, 2.4,
+        // 1.5, 3.5 and 100 give 1, 2, 3, 2, 4 and 8.
+        let cases = [
+            (2, 50.0, 1e-3, 1),
+            (2, 50.0, 0.03, 2),
+            (4, 50.0, 0.012, 3),
+            (3, 100.0, 0.005, 2),
+            (5, 10.0, 0.07, 4),
+            (8, 25.0, 0.5, 8),
+        ];
+        for (substeps, plan_rate, dt, by_hand) in cases {
+            let plan = FlowOptions {
+                null_space_gain: 0.3,
+                error_gain: 7.0,
+                substeps,
+                integrator: Integrator::Taylor,
+                stop: Some(never),
+            };
+            let got = reference_flow(plan, plan_rate, dt);
+            let longest = 1.0 / (plan_rate * substeps as f64);
+            let fewest = (1..=substeps).find(|&n| dt / n as f64 <= longest).unwrap_or(substeps);
+            assert_eq!(
+                (got.substeps, fewest),
+                (by_hand, by_hand),
+                "{substeps} substeps at {plan_rate} Hz, control step {dt} s"
+            );
+            assert_eq!((got.null_space_gain, got.error_gain, got.integrator), (0.3, 7.0, Integrator::Taylor));
+            assert!(got.stop.is_some());
+        }
+        // 1 kHz control against the paper tasks' 2 substeps per 20 ms: one each.
+        assert_eq!(reference_flow(FlowOptions::default(), 50.0, 1e-3).substeps, 1);
+    }
+}
