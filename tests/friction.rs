@@ -187,6 +187,12 @@ fn the_grip_margin_predicts_the_simulated_grasps() {
         // (the runs that saturate here end `saturated` or `diverged`, so one is made).
         let saturated = postgrasp::sim::SimSummary { saturation_steps: 1, ..r.clone() };
         assert_eq!(GripAgreement::verdict(*margin, &saturated), None, "task {} grasp {g}, saturated", t + 1);
+        // The ends of the band, as documented: 0.8 itself predicts nothing, 1.2 a hold,
+        // anything below 0.8 a slip.
+        if let Some(h) = kept.filter(|_| r.saturation_steps == 0) {
+            let at = |m: f64| GripAgreement::verdict(m, r);
+            assert_eq!((at(0.8), at(1.2), at(0.8 - 1e-9)), (None, Some(h), Some(!h)), "task {} grasp {g}", t + 1);
+        }
         let sim_holds = match r.status {
             SimStatus::Diverged { .. } => continue,
             _ if r.saturation_steps > 0 => continue,
