@@ -215,3 +215,71 @@ fn references_are_smooth_and_reach_the_grasp_and_the_place() {
         assert!(close(&got, &want) <= 1e-6, "{what} (step {k}): tool at {got:?}, wanted {want:?}");
     }
 }
+
+/// A run's summary is its step log reduced, recomputed here from the log and
+/// closed forms, not the code that made it (task 2, grasp 6): the step count,
+/// the largest |q − q_ref|, per joint the RMS and the largest |τ − τ_ff| and the
+/// RMS relative to the applied torque's, the object's distance from its place
+/// (where it started, moved −0.35 m in y), and its largest distance during the
+/// task from the planned path, tasks/task2.toml's three minimum-jerk segments
+/// evaluated here. A placement tolerance below the run's own error makes it
+/// `misplaced` by that error.
+#[test]
+fn the_summary_is_the_step_log_reduced() {
+    use nalgebra::Vector3;
+    let s = setup();
+    let task = task(2);
+    let g = &s.scene.grasps[5];
+    let run = simulate_run(&s, &task, g, &SimOptions::default()).unwrap();
+    let (r, log) = (&run.summary, &run.log);
+    assert_eq!(r.status, SimStatus::Ok);
+    assert_eq!(r.steps, log.len());
+    let close =
+        |a: f64, b: f64, what: &str| assert!((a - b).abs() <= 1e-12 * b.abs().max(1e-9), "{what}: {a:e} vs {b:e}");
+    let tracking = log.iter().flat_map(|l| l.q.iter().zip(&l.q_ref).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max);
+    close(r.max_tracking_error, tracking, "max tracking error");
+    let n = log.len() as f64;
+    for j in 0..7 {
+        let d: Vec<f64> = log.iter().map(|l| l.tau[j] - l.tau_ff[j]).collect();
+        let rms = (d.iter().map(|x| x * x).sum::<f64>() / n).sqrt();
+        let applied = (log.iter().map(|l| l.tau[j] * l.tau[j]).sum::<f64>() / n).sqrt();
+        close(r.rms_tau_diff[j], rms, &format!("joint {j} rms"));
+        close(r.max_tau_diff[j], d.iter().fold(0.0, |m: f64, x| m.max(x.abs())), &format!("joint {j} max"));
+        close(r.rel_rms_tau_diff[j], rms / applied, &format!("joint {j} relative rms"));
+    }
+    let start = s.scene.object.base_from_object.translation.vector;
+    let place = start + Vector3::new(0.0, -0.35, 0.0);
+    let last = log.last().unwrap().base_from_object.translation.vector;
+    close(r.final_object_error, (last - place).norm(), "final object error");
+    // The planned object: lift 0.10 m in 1.5 s, -0.35 m in y in 3 s, down 0.10 m in 1.5 s.
+    let segments = [
+        (Vector3::new(0.0, 0.0, 0.10), 1.5),
+        (Vector3::new(0.0, -0.35, 0.0), 3.0),
+        (Vector3::new(0.0, 0.0, -0.10), 1.5),
+    ];
+    let planned = |t: f64| {
+        let (mut p, mut t0) = (start, 0.0);
+        for (d, len) in segments {
+            let x = ((t - t0) / len).clamp(0.0, 1.0);
+            p += d * (x * x * x * (10.0 - 15.0 * x + 6.0 * x * x));
+            t0 += len;
+        }
+        p
+    };
+    let t_task = {
+        let t = &s.scene.timing;
+        t.approach + t.descend + t.hold
+    };
+    let in_task = |l: &&postgrasp::sim::StepLog| (3..=5).contains(&l.phase);
+    let off = |shift: f64| {
+        log.iter()
+            .filter(in_task)
+            .map(|l| (l.base_from_object.translation.vector - planned(l.t + shift - t_task)).norm())
+            .fold(0.0, f64::max)
+    };
+    eprintln!("object from its path: {:e} m at the step's start, {:e} m at its end", off(0.0), off(r.dt));
+    close(r.max_object_error, off(r.dt), "max object error");
+    let tight = SimOptions { placement_tolerance: 0.5 * r.final_object_error, ..SimOptions::default() };
+    let misplaced = simulate_run(&s, &task, g, &tight).unwrap().summary;
+    assert_eq!(misplaced.status, SimStatus::Misplaced { error: r.final_object_error });
+}

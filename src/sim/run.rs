@@ -538,7 +538,8 @@ impl<'a> Runner<'a> {
                 .fold((0.0, 0), |m, (i, e)| if e > m.0 { (e, i) } else { m });
         summary.max_tracking_error = summary.max_tracking_error.max(err);
         if k >= self.refs.task_start && k < self.refs.release_start {
-            let planned = self.path.at(t - self.refs.task_start as f64 * dt).base_from_object;
+            // `obj` is the pose after the step: the plan at the step's end.
+            let planned = self.path.at(t + dt - self.refs.task_start as f64 * dt).base_from_object;
             summary.max_object_error =
                 summary.max_object_error.max((obj.translation.vector - planned.translation.vector).norm());
         }
