@@ -239,7 +239,8 @@ fn the_summary_is_the_step_log_reduced() {
     let tracking = log.iter().flat_map(|l| l.q.iter().zip(&l.q_ref).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max);
     close(r.max_tracking_error, tracking, "max tracking error");
     let n = log.len() as f64;
-    for j in 0..7 {
+    assert_eq!(r.rms_tau_diff.len(), s.chain.nv());
+    for j in 0..s.chain.nv() {
         let d: Vec<f64> = log.iter().map(|l| l.tau[j] - l.tau_ff[j]).collect();
         let rms = (d.iter().map(|x| x * x).sum::<f64>() / n).sqrt();
         let applied = (log.iter().map(|l| l.tau[j] * l.tau[j]).sum::<f64>() / n).sqrt();
