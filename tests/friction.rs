@@ -410,3 +410,46 @@ fn the_grasp_model_flag_checks_the_scene() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("'welded' is not a grasp model: fixed or friction"), "{err}");
 }
+
+/// The pads touch the object from the descent on, not during the approach, a
+/// joint-space move whose sweep may pass the open hand through the object:
+/// started with the open hand across the box (grasp 5 turned a quarter about the
+/// tool axis, the pads 0.17 m apart inside the box's 0.5 m length), the approach
+/// leaves the box where the scene put it with no force on the pads, and the pads
+/// press on it once the hand closes there.
+#[test]
+fn the_pads_pass_through_the_object_until_the_descent() {
+    use nalgebra::{Rotation3, Vector3};
+    use postgrasp::planning::Grasp;
+    use postgrasp::spatial::Pose;
+    let mut s = Setup::new(Scene::from_file(&repo("scenes/paper_friction.toml")).unwrap(), None).unwrap();
+    let g = s.scene.grasps[4].clone();
+    let quarter = Pose::from_parts(
+        nalgebra::Translation3::identity(),
+        Rotation3::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2),
+    );
+    let across = Grasp::new(0, "across".into(), g.object_from_grasp * quarter, s.scene.pregrasp_height);
+    let dt = SimOptions::default().world.dt;
+    s.q_start = s.approach(&across, 1.0 / dt, s.flow_options()).unwrap().q_grasp().to_vec();
+    let task = &common::paper_tasks()[0];
+    let r = simulate_run(&s, task, &g, &SimOptions::default()).unwrap();
+    let descent = r.log.iter().position(|l| l.phase != 0);
+    let descent = descent.unwrap_or_else(|| panic!("the run ended in the approach: {:?}", r.summary.status));
+    let pressed = |l: &postgrasp::sim::StepLog| l.grip.as_ref().unwrap().pads.iter().map(|p| p.normal).sum::<f64>();
+    let during_approach = r.log[..descent].iter().map(pressed).fold(0.0, f64::max);
+    let start = s.scene.object.base_from_object.translation.vector;
+    let moved = (r.log[descent - 1].base_from_object.translation.vector - start).norm();
+    // The box settles on the table by itself: as far as from the scene's start posture.
+    let usual = Setup::new(Scene::from_file(&repo("scenes/paper_friction.toml")).unwrap(), None).unwrap();
+    let u = simulate_run(&usual, task, &g, &SimOptions::default()).unwrap();
+    let u_descent = u.log.iter().position(|l| l.phase != 0).unwrap();
+    let settled = (u.log[u_descent - 1].base_from_object.translation.vector - start).norm();
+    let closed = pressed(&r.log[r.log.iter().position(|l| l.phase == 3).unwrap()]);
+    eprintln!(
+        "approach: pads {during_approach} N, box moved {moved:e} m ({settled:e} m from the scene's start); \
+         at the task's start the pads press {closed} N"
+    );
+    assert_eq!(during_approach, 0.0);
+    assert!((moved - settled).abs() <= 1e-9, "the approach moved the box by {moved} m, not {settled} m");
+    assert!(closed > 10.0, "the pads press {closed} N");
+}

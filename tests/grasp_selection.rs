@@ -213,10 +213,16 @@ fn sweep_simulates_only_what_the_hand_can_take() {
     for ((label, status, reason), s) in pareto.iter().zip(&sim) {
         assert_eq!(&s[2], label);
         let mcap = out.join(format!("task1_{}.mcap", file_safe(label)));
+        // Columns 6 to 11: tracking, object path and place errors, saturated steps,
+        // replay max and RMS; a run that never ran leaves them empty, not 0.
+        let figures: Vec<&str> = (6..=11).map(|i| &s[i]).collect();
         if status == "ok" {
             assert_eq!(&s[3], "ok", "{label}: {:?}", s);
             assert!(mcap.exists(), "{label} was simulated and recorded");
+            assert!(figures.iter().all(|f| f.parse::<f64>().is_ok_and(f64::is_finite)), "{label}: {figures:?}");
+            assert_eq!(figures[3], "0", "{label}: never saturated");
         } else {
+            assert_eq!(figures, [""; 6], "{label}: not simulated, no figures");
             assert_eq!(&s[3], "infeasible", "{label}: {:?}", s);
             assert_eq!(s[4].to_string(), format!("infeasible, not simulated: {reason}"));
             assert_eq!(&s[5], "0", "{label}: no steps");

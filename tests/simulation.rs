@@ -77,19 +77,48 @@ fn ignoring_the_payload_is_visible() {
     assert!(worst_rel > 1e-2, "the torque comparison sees the missing payload: {worst_rel:e}");
 }
 
-/// Torque saturation and divergence are statuses, not crashes: grasp 10 of task 2 asks
-/// more of the shoulder (s1) than its 50 N·m URDF limit while lifting.
+/// Torque saturation and divergence are statuses, not crashes, and each status's
+/// figures are the step log's: grasp 10 of task 2 asks more of the shoulder (s1) than
+/// its 50 N·m URDF limit while lifting and diverges; grasp 9 of task 1 saturates and
+/// still tracks. From the log: a step saturated is one with an applied torque at its
+/// joint's effort limit (the controller clamps to it); the first saturated joint is
+/// the first in chain order at the first such step; a diverged run stops at the
+/// first step whose largest |q - q_ref| is beyond 0.2 rad, naming that joint.
 #[test]
 fn saturation_and_divergence_are_statuses() {
     let s = setup();
+    let at_limit = |tau: &[f64]| tau.iter().zip(&s.chain.bodies).position(|(t, b)| t.abs() >= b.limit.effort);
+    let worst = |l: &postgrasp::sim::StepLog| {
+        l.q.iter().zip(&l.q_ref).map(|(a, b)| (a - b).abs()).enumerate().fold((0, 0.0), |m, (i, e)| {
+            if e > m.1 {
+                (i, e)
+            } else {
+                m
+            }
+        })
+    };
     let r = simulate_run(&s, &task(2), &s.scene.grasps[9], &SimOptions::default()).unwrap();
-    match &r.summary.status {
-        SimStatus::Diverged { joint, error, .. } => assert!(joint.starts_with("left_") && *error > 0.2),
-        other => panic!("expected diverged, got {other:?}"),
-    }
-    assert!(r.summary.saturation_steps > 0);
+    let last = r.log.last().unwrap();
+    let (j, error) = worst(last);
+    assert!(error > 0.2, "the last step is beyond the bound: {error}");
+    assert!(r.log[..r.log.len() - 1].iter().all(|l| worst(l).1 <= 0.2), "and no step before it");
+    let joint = s.chain.bodies[j].joint_name.clone();
+    assert!(joint.starts_with("left_"), "{joint}");
+    assert_eq!(r.summary.status, SimStatus::Diverged { time: last.t, joint, error });
+    let saturated = r.log.iter().filter(|l| at_limit(&l.tau).is_some()).count();
+    assert!(saturated > 0);
+    assert_eq!(r.summary.saturation_steps, saturated);
     assert_eq!(r.summary.steps, r.log.len());
     assert!(r.log.len() < 12000, "the run stopped where it diverged");
+
+    let r = simulate_run(&s, &task(1), &s.scene.grasps[8], &SimOptions::default()).unwrap();
+    let (k, j) =
+        r.log.iter().enumerate().find_map(|(k, l)| at_limit(&l.tau).map(|j| (k, j))).expect("a saturated step");
+    let steps = r.log.iter().filter(|l| at_limit(&l.tau).is_some()).count();
+    let joint = s.chain.bodies[j].joint_name.clone();
+    eprintln!("task 1 grasp 9: {steps} saturated steps, the first at {} s on {joint}", r.log[k].t);
+    assert_eq!(r.summary.status, SimStatus::Saturated { steps, first_time: r.log[k].t, joint });
+    assert_eq!(r.summary.saturation_steps, steps);
 }
 
 /// Two runs give identical logs.
@@ -176,6 +205,13 @@ fn references_are_smooth_and_reach_the_grasp_and_the_place() {
         assert_eq!(r.steps[k].phase, p, "step {k} ({t0} s) is in phase {}", names[p]);
         assert!(k == 0 || r.steps[k - 1].phase == p - 1, "step {} is still in phase {}", k - 1, names[p - 1]);
     }
+    // The task's steps (where the object's path and slip are measured) are those of
+    // its phases, lift to place, and no others.
+    let task_phases = 3..names.len() - 2;
+    let in_task: Vec<usize> = (0..r.steps.len()).filter(|&k| r.in_task(k)).collect();
+    let by_phase: Vec<usize> = (0..r.steps.len()).filter(|&k| task_phases.contains(&r.steps[k].phase)).collect();
+    assert_eq!((in_task.len(), in_task.first(), in_task.last()), (task_steps, Some(&r.task_start), by_phase.last()));
+    assert!(in_task == by_phase, "the task's steps are its phases' steps");
     // Derivatives against central differences, across every phase boundary.
     let (mut dv, mut da, mut vmax, mut amax) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for k in 1..r.steps.len() - 1 {
@@ -280,6 +316,36 @@ fn the_summary_is_the_step_log_reduced() {
     };
     eprintln!("object from its path: {:e} m at the step's start, {:e} m at its end", off(0.0), off(r.dt));
     close(r.max_object_error, off(r.dt), "max object error");
+    // The replay: the plant's RNEA on the simulator's own q, v and finite-difference
+    // accelerations (v of the next step), against the applied torque. The plant is the
+    // arm, and from the grasp to the release the arm holding the object where it was
+    // when the hand closed (its pose after the last free step, in the tool frame at the
+    // grasp step's q); the grasp's and the release's steps, where the mass changes, are
+    // left out. The log has no velocity after its last step, so that one is left out
+    // here too: the maximum must be the same (the last step is at rest), and the RMS
+    // over one step fewer of ~12000 within 1e-3.
+    let first = |phase: usize| log.iter().position(|l| l.phase == phase).unwrap();
+    let (grasp_k, release_k) = (first(2), first(run.phases.len() - 2));
+    let mut arm_data = postgrasp::Data::new(&s.chain);
+    let tool = postgrasp::kinematics::frame_placement(&s.chain, &mut arm_data, &log[grasp_k].q, s.frame);
+    let held = s.chain.with_payload(&s.payload(tool.inverse() * log[grasp_k - 1].base_from_object)).unwrap();
+    let mut held_data = postgrasp::Data::new(&held);
+    let residuals: Vec<f64> = (0..log.len() - 1)
+        .filter(|&k| k != grasp_k && k != release_k)
+        .map(|k| {
+            let (l, next) = (&log[k], &log[k + 1]);
+            let a: Vec<f64> = next.v.iter().zip(&l.v).map(|(x, y)| (x - y) / r.dt).collect();
+            let (plant, data) =
+                if (grasp_k..release_k).contains(&k) { (&held, &mut held_data) } else { (&s.chain, &mut arm_data) };
+            let tau = postgrasp::dynamics::rnea(plant, data, &l.q, &l.v, &a);
+            tau.iter().zip(&l.tau).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+        })
+        .collect();
+    let replay_max = residuals.iter().copied().fold(0.0, f64::max);
+    let replay_rms = (residuals.iter().map(|x| x * x).sum::<f64>() / residuals.len() as f64).sqrt();
+    eprintln!("replay: max {:e} vs {replay_max:e}, rms {:e} vs {replay_rms:e} N·m", r.replay_max, r.replay_rms);
+    assert!((r.replay_max - replay_max).abs() <= 1e-6 * replay_max + 1e-13, "replay max");
+    assert!((r.replay_rms - replay_rms).abs() <= 1e-3 * replay_rms, "replay rms");
     let tight = SimOptions { placement_tolerance: 0.5 * r.final_object_error, ..SimOptions::default() };
     let misplaced = simulate_run(&s, &task, g, &tight).unwrap().summary;
     assert_eq!(misplaced.status, SimStatus::Misplaced { error: r.final_object_error });

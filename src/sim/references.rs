@@ -41,6 +41,16 @@ pub struct References {
     pub release_start: usize,
 }
 
+impl References {
+    /// Whether step `k` is one of the task's (from [`References::task_start`] up
+    /// to the release's first step): where the object's path and its slip in the
+    /// hand are measured.
+    #[must_use]
+    pub fn in_task(&self, k: usize) -> bool {
+        (self.task_start..self.release_start).contains(&k)
+    }
+}
+
 fn push_trajectory(steps: &mut Vec<Reference>, phase: usize, t: &JointTrajectory, keep_last: bool) {
     let m = t.len() - usize::from(!keep_last);
     for k in 0..m {

@@ -508,7 +508,7 @@ impl<'a> Runner<'a> {
         let grip = match (fingers, tool_pose(self.setup, &self.sim)) {
             (Some(d), Some(tool)) => {
                 let pads = self.sim.pad_forces();
-                let in_task = k >= self.refs.task_start && k < self.refs.release_start;
+                let in_task = self.refs.in_task(k);
                 let (slip_mm, slip_deg) = match self.grip.as_mut() {
                     Some(g) if in_task => g.track(t + dt, &(tool.inverse() * obj), &pads),
                     _ => (0.0, 0.0),
@@ -537,7 +537,7 @@ impl<'a> Runner<'a> {
                 .enumerate()
                 .fold((0.0, 0), |m, (i, e)| if e > m.0 { (e, i) } else { m });
         summary.max_tracking_error = summary.max_tracking_error.max(err);
-        if k >= self.refs.task_start && k < self.refs.release_start {
+        if self.refs.in_task(k) {
             // `obj` is the pose after the step: the plan at the step's end.
             let planned = self.path.at(t + dt - self.refs.task_start as f64 * dt).base_from_object;
             summary.max_object_error =
