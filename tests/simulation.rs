@@ -183,6 +183,7 @@ fn references_are_smooth_and_reach_the_grasp_and_the_place() {
     let t = &s.scene.timing;
     let n_of = |secs: f64| (secs / dt).round() as usize;
     let task_steps = n_of(task.duration());
+    assert_eq!(r.descent_start, n_of(t.approach), "descent starts");
     assert_eq!(r.grasp_start, n_of(t.approach + t.descend), "grasp hold starts");
     assert_eq!(r.task_start, r.grasp_start + n_of(t.hold), "task starts");
     assert_eq!(r.release_start, r.task_start + task_steps, "release starts");

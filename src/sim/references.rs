@@ -33,6 +33,8 @@ pub struct References {
     pub phases: Vec<String>,
     /// One reference per control step.
     pub steps: Vec<Reference>,
+    /// First step of the descent (the pads touch the object from here on).
+    pub descent_start: usize,
     /// First step of the grasp hold (the object is attached here).
     pub grasp_start: usize,
     /// First step of the task.
@@ -98,6 +100,7 @@ pub fn references(setup: &Setup, task: &Task, grasp: &Grasp, dt: f64) -> Result<
             a: d.iter().map(|d| d * dds).collect(),
         });
     }
+    let descent_start = steps.len();
     push_trajectory(&mut steps, 1, &approach.descent, false);
     let q_grasp = approach.q_grasp();
     let grasp_start = steps.len();
@@ -131,7 +134,7 @@ pub fn references(setup: &Setup, task: &Task, grasp: &Grasp, dt: f64) -> Result<
         PathProblem { frame: setup.frame, path: &retreat, times: &times, q0: &q_place, q_rest: &setup.q_start };
     let r = follow_path(chain, &mut data, &problem, opts).map_err(|f| PlanFailure::on_path("retreat", f, &times))?;
     push_trajectory(&mut steps, retreat_phase, &r, true);
-    Ok(References { phases, steps, grasp_start, task_start, release_start })
+    Ok(References { phases, steps, descent_start, grasp_start, task_start, release_start })
 }
 
 #[cfg(test)]

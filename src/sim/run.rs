@@ -333,26 +333,13 @@ pub fn simulate_run(setup: &Setup, task: &Task, grasp: &Grasp, opts: &SimOptions
     };
     let mut run = Runner::new(setup, task, grasp, opts, &refs)?;
     let mut log = Vec::with_capacity(refs.steps.len());
-    // The pads pass through the object during the approach (phase 0) and touch it from the descent on.
-    let descend_start = refs.steps.iter().position(|r| r.phase != 0).unwrap_or(0);
     for (k, r) in refs.steps.iter().enumerate() {
-        if k == descend_start && run.grip.is_some() {
-            run.sim.pads_touch(true);
-        }
         if k % 100 == 0 && interrupt::requested() {
             summary.status = SimStatus::Interrupted;
             summary.steps = k;
             return Ok(SimResult { summary, phases: refs.phases, log: vec![] });
         }
-        if k == refs.grasp_start {
-            run.attach(&mut summary)?;
-        }
-        if k == refs.task_start {
-            run.start_task(&mut summary)?;
-        }
-        if k == refs.release_start {
-            run.release()?;
-        }
+        run.events(k, &mut summary)?;
         let (step, error) = run.step(k, r, &mut summary);
         log.push(step);
         if let Some(status) = error {
@@ -422,6 +409,26 @@ impl<'a> Runner<'a> {
             tally: Tally::default(),
             grip,
         })
+    }
+
+    /// What changes before step `k`: the pads touch the object from the descent
+    /// on (they pass through it during the approach, phase 0); the hand takes the
+    /// object at the grasp, the controller's model takes it at the task's start,
+    /// and the hand lets it go at the release.
+    fn events(&mut self, k: usize, summary: &mut SimSummary) -> Result<(), Error> {
+        if k == self.refs.descent_start && self.grip.is_some() {
+            self.sim.pads_touch(true);
+        }
+        if k == self.refs.grasp_start {
+            self.attach(summary)?;
+        }
+        if k == self.refs.task_start {
+            self.start_task(summary)?;
+        }
+        if k == self.refs.release_start {
+            self.release()?;
+        }
+        Ok(())
     }
 
     /// The fingers' coordinates now.
@@ -637,5 +644,79 @@ impl SimResult {
             applied: (0..n).map(|i| every().map(|s| s.tau[i]).collect()).collect(),
             analytic: (0..n).map(|i| every().map(|s| s.tau_ff[i]).collect()).collect(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::crba;
+    use crate::kinematics::frame_placement;
+    use crate::planning::Scene;
+
+    /// While the hand holds the box by friction, the controller's model is the
+    /// arm and fingers where the simulation has them plus the box where it is in
+    /// the hand. Checked at the task's first step (the fingers closed on the box,
+    /// the object just put into the model) by the kinetic energy of joint
+    /// velocities `v` (each joint, and each pair, for the off-diagonal entries):
+    /// `vᵀ M v` of the model against rapier's multibody mass matrix (arm and
+    /// fingers; the box is a free body there) plus the box's `m |ċ|² + ωᵀ I ω`,
+    /// its velocities from central differences of its pose carried by the tool
+    /// (forward kinematics alone). A model whose fingers stay open or closed to
+    /// nothing is ~1e-4 of the largest entry off.
+    #[test]
+    fn the_held_box_and_the_closed_fingers_are_in_the_controllers_model() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let setup = Setup::new(Scene::from_file(&dir.join("scenes/paper_friction.toml")).unwrap(), None).unwrap();
+        let task = Task::from_file(&dir.join("tasks/task1.toml")).unwrap();
+        let grasp = &setup.scene.grasps[4];
+        let opts = SimOptions::default();
+        let refs = references(&setup, &task, grasp, opts.world.dt).unwrap();
+        let mut run = Runner::new(&setup, &task, grasp, &opts, &refs).unwrap();
+        let mut summary = SimSummary::before(&setup, &task, grasp, opts.world.dt);
+        for (k, r) in refs.steps.iter().enumerate().take(refs.task_start) {
+            run.events(k, &mut summary).unwrap();
+            assert_eq!(run.step(k, r, &mut summary).1, None, "step {k}");
+        }
+        run.events(refs.task_start, &mut summary).unwrap();
+        let (q, _) = run.sim.state();
+        let fingers = run.sim.finger_state().unwrap().map(|(d, _)| d);
+        assert!(fingers.iter().all(|d| (0.07..0.08).contains(d)), "closed on the 0.15 m box: {fingers:?}");
+        let model = &run.models.model;
+        let ours = crba(model, &mut Data::new(model), &q).clone();
+        let rapier = run.sim.mass_matrix().unwrap();
+        let o = &setup.scene.object;
+        let tool = tool_pose(&setup, &run.sim).unwrap();
+        let tool_from_com = tool.inverse() * run.sim.object_pose().unwrap() * o.object_from_com();
+        let mut data = Data::new(&setup.chain);
+        let mut com_at = |q: &[f64]| frame_placement(&setup.chain, &mut data, q, setup.frame) * tool_from_com;
+        let r = com_at(&q).rotation;
+        let inertia = r.matrix() * o.inertia_com * r.matrix().transpose();
+        let n = q.len();
+        let mut worst = 0.0f64;
+        for i in 0..n {
+            for j in i..n {
+                let mut v = vec![0.0; n];
+                v[i] += 1.0;
+                v[j] += 1.0;
+                let eps = 1e-6;
+                let at = |s: f64| q.iter().zip(&v).map(|(q, v)| q + s * v).collect::<Vec<f64>>();
+                let (plus, minus) = (com_at(&at(eps)), com_at(&at(-eps)));
+                let c_dot = (plus.translation.vector - minus.translation.vector) / (2.0 * eps);
+                // The turn from minus to plus, 2 eps |omega| rad, from its skew part (an
+                // angle from the trace is acos near 1, imprecise this small).
+                let m = (plus.rotation * minus.rotation.inverse()).into_inner();
+                let omega = nalgebra::Vector3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)])
+                    / (4.0 * eps);
+                let v = nalgebra::DVector::from_vec(v);
+                let object = o.mass * c_dot.norm_squared() + omega.dot(&(inertia * omega));
+                let want = (v.transpose() * &rapier * &v)[0] + object;
+                let got = (v.transpose() * &ours * &v)[0];
+                worst = worst.max((got - want).abs());
+            }
+        }
+        let rel = worst / ours.amax();
+        eprintln!("the controller's model against rapier's and the box's: {rel:e} of its largest entry");
+        assert!(rel <= 1e-9, "the controller's model is {rel:e} of its largest entry off");
     }
 }
