@@ -414,9 +414,10 @@ fn the_grasp_model_flag_checks_the_scene() {
 /// The pads touch the object from the descent on, not during the approach, a
 /// joint-space move whose sweep may pass the open hand through the object:
 /// started with the open hand across the box (grasp 5 turned a quarter about the
-/// tool axis, the pads 0.17 m apart inside the box's 0.5 m length), the approach
-/// leaves the box where the scene put it with no force on the pads, and the pads
-/// press on it once the hand closes there.
+/// tool axis, the pads, at most 0.16 m apart, inside the box's 0.5 m length), the
+/// approach leaves the box where it settles on the table from the scene's own
+/// start posture, with no force on the pads, and the pads press on it once the
+/// hand closes there.
 #[test]
 fn the_pads_pass_through_the_object_until_the_descent() {
     use nalgebra::{Rotation3, Vector3};

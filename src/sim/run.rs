@@ -662,8 +662,8 @@ mod tests {
     /// `vᵀ M v` of the model against rapier's multibody mass matrix (arm and
     /// fingers; the box is a free body there) plus the box's `m |ċ|² + ωᵀ I ω`,
     /// its velocities from central differences of its pose carried by the tool
-    /// (forward kinematics alone). A model whose fingers stay open or closed to
-    /// nothing is ~1e-4 of the largest entry off.
+    /// (forward kinematics alone): 4e-11 of the largest entry. A model with the
+    /// fingers closed to nothing (coordinates 0) is 5.2e-4 off.
     #[test]
     fn the_held_box_and_the_closed_fingers_are_in_the_controllers_model() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
