@@ -516,6 +516,56 @@ fn a_late_signal_leaves_files_and_exit_code_in_agreement() {
     }
 }
 
+/// A signal in the middle of a simulated run stops it at the step loop's next
+/// check (every 100 steps), not at its end: `POSTGRASP_TEST_INTERRUPT=mid_simulation`
+/// places the signal at the run's middle step, N/2 of the N steps the same run
+/// takes uninterrupted, so it stops at the first multiple of 100 from there
+/// (task 1 with its lift and place 25 ms longer, so that N/2 is not one).
+/// The sweep exits 130 and says none of its one run finished; the run's
+/// summary row is `interrupted` with that step count and no figures (they would
+/// be of part of the run); it has no recording.
+#[test]
+fn a_signal_in_the_middle_of_a_simulation_stops_it_within_100_steps() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(repo("tasks/task1.toml")).unwrap();
+    let task = dir.path().join("task1.toml");
+    std::fs::write(&task, text.replace("duration = 1.5", "duration = 1.525")).unwrap();
+    let args = ["sweep", "--task", task.to_str().unwrap(), "--grasps", "4", "--quiet"];
+    let sim_row = |out: &Path| {
+        let rows: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("report/sim_summary.json")).unwrap()).unwrap();
+        assert_eq!(rows.as_array().unwrap().len(), 1);
+        rows[0].clone()
+    };
+    let whole = dir.path().join("whole");
+    let o = bin().args(args).arg("--out").arg(&whole).output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr_of(&o));
+    let n = sim_row(&whole)["steps"].as_u64().unwrap();
+    assert!(n > 1000 && (n / 2) % 100 != 0, "{n} steps");
+    let out = dir.path().join("stopped");
+    let o = bin().args(args).arg("--out").arg(&out).env("POSTGRASP_TEST_INTERRUPT", "mid_simulation").output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", stderr_of(&o));
+    assert!(stderr_of(&o).contains("0 of 1 simulated runs finished"), "{}", stderr_of(&o));
+    let row = sim_row(&out);
+    let expected = (n / 2).div_ceil(100) * 100;
+    eprintln!("{n} steps uninterrupted; signalled at step {}, stopped at {}", n / 2, row["steps"]);
+    assert_eq!(row["status"], "interrupted");
+    assert_eq!(row["steps"].as_u64(), Some(expected), "stopped at the first check from step {}", n / 2);
+    let mut csv = csv::Reader::from_path(out.join("report/sim_summary.csv")).unwrap();
+    let head = csv.headers().unwrap().clone();
+    let record = csv.records().next().unwrap().unwrap();
+    let cell = |name: &str| record.get(head.iter().position(|h| h == name).unwrap()).unwrap().to_string();
+    assert_eq!(cell("steps"), expected.to_string());
+    assert_eq!(cell("detail"), format!("interrupted after {expected} steps (nothing written)"));
+    for name in
+        ["max_tracking_error", "max_object_error", "final_object_error", "saturation_steps", "replay_max", "replay_rms"]
+    {
+        assert_eq!(cell(name), "", "{name}: an interrupted run has no figures");
+    }
+    assert!(whole.join("task1_g04.mcap").is_file() && !out.join("task1_g04.mcap").exists());
+    no_tmp(&out);
+}
+
 /// Send SIGINT to `child` once `ready` holds (polled for at most 120 s) and
 /// `delay` later; the exit code, stderr and seconds from the signal to the exit.
 fn signal_when(

@@ -322,31 +322,42 @@ fn the_summary_is_the_step_log_reduced() {
     // arm, and from the grasp to the release the arm holding the object where it was
     // when the hand closed (its pose after the last free step, in the tool frame at the
     // grasp step's q); the grasp's and the release's steps, where the mass changes, are
-    // left out. The log has no velocity after its last step, so that one is left out
-    // here too: the maximum must be the same (the last step is at rest), and the RMS
-    // over one step fewer of ~12000 within 1e-3.
+    // left out; the last step's next velocity is the run's end state. Every other step is
+    // in, so leaving in either of those two (one more of ~12000 steps) moves the RMS by
+    // more than the 1e-9 allowed.
     let first = |phase: usize| log.iter().position(|l| l.phase == phase).unwrap();
     let (grasp_k, release_k) = (first(2), first(run.phases.len() - 2));
     let mut arm_data = postgrasp::Data::new(&s.chain);
     let tool = postgrasp::kinematics::frame_placement(&s.chain, &mut arm_data, &log[grasp_k].q, s.frame);
     let held = s.chain.with_payload(&s.payload(tool.inverse() * log[grasp_k - 1].base_from_object)).unwrap();
     let mut held_data = postgrasp::Data::new(&held);
-    let residuals: Vec<f64> = (0..log.len() - 1)
-        .filter(|&k| k != grasp_k && k != release_k)
-        .map(|k| {
-            let (l, next) = (&log[k], &log[k + 1]);
-            let a: Vec<f64> = next.v.iter().zip(&l.v).map(|(x, y)| (x - y) / r.dt).collect();
-            let (plant, data) =
-                if (grasp_k..release_k).contains(&k) { (&held, &mut held_data) } else { (&s.chain, &mut arm_data) };
-            let tau = postgrasp::dynamics::rnea(plant, data, &l.q, &l.v, &a);
-            tau.iter().zip(&l.tau).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
-        })
-        .collect();
+    let end_v = &run.end.as_ref().expect("the state after the last step").1;
+    let mut residual = |k: usize| {
+        let (l, next) = (&log[k], log.get(k + 1).map_or(end_v, |n| &n.v));
+        let a: Vec<f64> = next.iter().zip(&l.v).map(|(x, y)| (x - y) / r.dt).collect();
+        let (plant, data) =
+            if (grasp_k..release_k).contains(&k) { (&held, &mut held_data) } else { (&s.chain, &mut arm_data) };
+        let tau = postgrasp::dynamics::rnea(plant, data, &l.q, &l.v, &a);
+        tau.iter().zip(&l.tau).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    };
+    let all: Vec<f64> = (0..log.len()).map(&mut residual).collect();
+    let rms = |x: &[f64]| (x.iter().map(|x| x * x).sum::<f64>() / x.len() as f64).sqrt();
+    let residuals: Vec<f64> =
+        all.iter().enumerate().filter(|&(k, _)| k != grasp_k && k != release_k).map(|(_, x)| *x).collect();
     let replay_max = residuals.iter().copied().fold(0.0, f64::max);
-    let replay_rms = (residuals.iter().map(|x| x * x).sum::<f64>() / residuals.len() as f64).sqrt();
+    let replay_rms = rms(&residuals);
     eprintln!("replay: max {:e} vs {replay_max:e}, rms {:e} vs {replay_rms:e} N·m", r.replay_max, r.replay_rms);
-    assert!((r.replay_max - replay_max).abs() <= 1e-6 * replay_max + 1e-13, "replay max");
-    assert!((r.replay_rms - replay_rms).abs() <= 1e-3 * replay_rms, "replay rms");
+    for (what, extra) in [
+        ("grasp step", vec![all[grasp_k]]),
+        ("release step", vec![all[release_k]]),
+        ("both", vec![all[grasp_k], all[release_k]]),
+    ] {
+        let moved = rms(&[&residuals[..], &extra[..]].concat()) / replay_rms - 1.0;
+        eprintln!("the {what} left in ({extra:?} N·m): the RMS moves by {moved:e} of itself");
+        assert!(moved.abs() > 1e-7, "the test would not see the {what} replayed");
+    }
+    assert!((r.replay_max - replay_max).abs() <= 1e-9 * replay_max, "replay max");
+    assert!((r.replay_rms - replay_rms).abs() <= 1e-9 * replay_rms, "replay rms");
     let tight = SimOptions { placement_tolerance: 0.5 * r.final_object_error, ..SimOptions::default() };
     let misplaced = simulate_run(&s, &task, g, &tight).unwrap().summary;
     assert_eq!(misplaced.status, SimStatus::Misplaced { error: r.final_object_error });

@@ -283,7 +283,8 @@ pub fn sim_status_line(r: &SimSummary) -> String {
             format!("slipped in the hand from t = {time:.3} s: up to {max_mm:.1} mm and {max_deg:.1} deg")
         }
         SimStatus::Dropped { time } => format!("dropped at t = {time:.3} s"),
-        SimStatus::Interrupted => "interrupted (nothing written)".into(),
+        SimStatus::Interrupted if r.steps == 0 => "interrupted before its first step (nothing written)".into(),
+        SimStatus::Interrupted => format!("interrupted after {} steps (nothing written)", r.steps),
         SimStatus::Infeasible { reason } => format!("infeasible, not simulated: {reason}"),
     }
 }

@@ -25,11 +25,12 @@ pub fn requested() -> bool {
 /// The environment variable that names a [`test_point`].
 pub const TEST_POINT_VAR: &str = "POSTGRASP_TEST_INTERRUPT";
 
-/// A place where a signal's timing matters (all runs finished, nothing yet
-/// written). When `POSTGRASP_TEST_INTERRUPT` names it, a stop is requested here
-/// as if Ctrl-C had arrived at that instant: the tests use it to check that a
-/// late signal leaves files and exit code in agreement, which a real signal
-/// cannot hit reliably. Without the variable it does nothing.
+/// A place where a signal's timing matters: `runs_done` (all runs finished,
+/// nothing yet written), `mid_simulation` (a simulated run's middle step). When
+/// `POSTGRASP_TEST_INTERRUPT` names it, a stop is requested here as if Ctrl-C
+/// had arrived at that instant: the tests use it to check that a late signal
+/// leaves files and exit code in agreement, and that a run stops at its next
+/// check, which a real signal cannot hit reliably. Without the variable it does nothing.
 pub fn test_point(name: &str) {
     if std::env::var_os(TEST_POINT_VAR).is_some_and(|v| v == name) {
         request();

@@ -249,11 +249,12 @@ impl SimSummary {
         self.grip_agrees = self.grip_margin.and_then(|m| crate::sim::GripAgreement::verdict(m, self));
     }
 
-    /// Whether the simulation ran at all (an `ik_failed` run, or one interrupted
-    /// before it started, has no values: the reports leave them empty, not 0).
+    /// Whether the run has figures: an `ik_failed` or `infeasible` run never
+    /// ran, and an interrupted one keeps only how many steps it took (its
+    /// figures would be of part of the run), so the reports leave them empty, not 0.
     #[must_use]
     pub fn ran(&self) -> bool {
-        self.steps > 0
+        self.steps > 0 && self.status != SimStatus::Interrupted
     }
 }
 
@@ -265,6 +266,9 @@ pub struct SimResult {
     pub phases: Vec<String>,
     /// One entry per control step (empty when the run did not run or was interrupted).
     pub log: Vec<StepLog>,
+    /// The arm's joint positions and velocities after the last logged step (each
+    /// [`StepLog`] has them before its step), `None` when no step was logged.
+    pub end: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 fn rms(x: &[f64]) -> f64 {
@@ -311,7 +315,7 @@ pub fn simulate_feasible(
     if let Some(rejection) = clearance.and_then(|c| check_grasp_geometry(setup, c, grasp)) {
         let mut summary = SimSummary::before(setup, task, grasp, opts.world.dt);
         summary.status = SimStatus::Infeasible { reason: rejection.describe() };
-        return Ok(SimResult { summary, phases: vec![], log: vec![] });
+        return Ok(SimResult { summary, phases: vec![], log: vec![], end: None });
     }
     simulate_run(setup, task, grasp, opts)
 }
@@ -322,22 +326,27 @@ pub fn simulate_run(setup: &Setup, task: &Task, grasp: &Grasp, opts: &SimOptions
     let mut summary = SimSummary::before(setup, task, grasp, dt);
     if interrupt::requested() {
         summary.status = SimStatus::Interrupted;
-        return Ok(SimResult { summary, phases: vec![], log: vec![] });
+        return Ok(SimResult { summary, phases: vec![], log: vec![], end: None });
     }
     let refs = match references(setup, task, grasp, dt) {
         Ok(r) => r,
         Err(f) => {
             summary.status = f.into();
-            return Ok(SimResult { summary, phases: vec![], log: vec![] });
+            return Ok(SimResult { summary, phases: vec![], log: vec![], end: None });
         }
     };
     let mut run = Runner::new(setup, task, grasp, opts, &refs)?;
     let mut log = Vec::with_capacity(refs.steps.len());
     for (k, r) in refs.steps.iter().enumerate() {
+        if k == refs.steps.len() / 2 {
+            interrupt::test_point("mid_simulation");
+        }
         if k % 100 == 0 && interrupt::requested() {
+            // The figures so far are of part of the run: none are kept, only how far it got.
+            let mut summary = SimSummary::before(setup, task, grasp, dt);
             summary.status = SimStatus::Interrupted;
             summary.steps = k;
-            return Ok(SimResult { summary, phases: refs.phases, log: vec![] });
+            return Ok(SimResult { summary, phases: refs.phases, log: vec![], end: None });
         }
         run.events(k, &mut summary)?;
         let (step, error) = run.step(k, r, &mut summary);
@@ -348,7 +357,8 @@ pub fn simulate_run(setup: &Setup, task: &Task, grasp: &Grasp, opts: &SimOptions
         }
     }
     finish(&mut summary, &log, &run, opts);
-    Ok(SimResult { summary, phases: refs.phases, log })
+    let end = (!log.is_empty()).then(|| run.sim.state());
+    Ok(SimResult { summary, phases: refs.phases, log, end })
 }
 
 /// The scene's table and object as the engine takes them (the object where the
@@ -537,12 +547,16 @@ impl<'a> Runner<'a> {
             self.tally.replay_sq += res * res;
             self.tally.replay_n += 1;
         }
+        // The largest |q - q_ref| and its joint; a NaN (a plant or reference gone
+        // non-finite) is the largest of all, so that it is a divergence, not skipped.
         let (err, j) =
-            q.iter()
-                .zip(&r.q)
-                .map(|(a, b)| (a - b).abs())
-                .enumerate()
-                .fold((0.0, 0), |m, (i, e)| if e > m.0 { (e, i) } else { m });
+            q.iter().zip(&r.q).map(|(a, b)| (a - b).abs()).enumerate().fold((0.0, 0), |m: (f64, usize), (i, e)| {
+                if e > m.0 || (e.is_nan() && !m.0.is_nan()) {
+                    (e, i)
+                } else {
+                    m
+                }
+            });
         summary.max_tracking_error = summary.max_tracking_error.max(err);
         if self.refs.in_task(k) {
             // `obj` is the pose after the step: the plan at the step's end.
@@ -718,5 +732,32 @@ mod tests {
         let rel = worst / ours.amax();
         eprintln!("the controller's model against rapier's and the box's: {rel:e} of its largest entry");
         assert!(rel <= 1e-9, "the controller's model is {rel:e} of its largest entry off");
+    }
+
+    /// A joint whose tracking error is NaN (here its reference, at the first
+    /// step) makes the step a divergence naming that joint, though every other
+    /// joint is on its reference: a NaN compares false with everything, so a
+    /// plain "largest error" would pass over it and the run go on as `ok`.
+    #[test]
+    fn a_nan_tracking_error_is_a_divergence_at_its_joint() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let setup = Setup::new(Scene::from_file(&dir.join("scenes/paper.toml")).unwrap(), None).unwrap();
+        let task = Task::from_file(&dir.join("tasks/task1.toml")).unwrap();
+        let grasp = &setup.scene.grasps[3];
+        let opts = SimOptions::default();
+        let refs = references(&setup, &task, grasp, opts.world.dt).unwrap();
+        let mut run = Runner::new(&setup, &task, grasp, &opts, &refs).unwrap();
+        let mut summary = SimSummary::before(&setup, &task, grasp, opts.world.dt);
+        let mut bad = refs.steps[0].clone();
+        bad.q[2] = f64::NAN;
+        run.events(0, &mut summary).unwrap();
+        let (_, status) = run.step(0, &bad, &mut summary);
+        match status {
+            Some(SimStatus::Diverged { time, joint, error }) => {
+                assert_eq!((time, joint.as_str()), (0.0, setup.chain.bodies[2].joint_name.as_str()));
+                assert!(error.is_nan(), "{error}");
+            }
+            other => panic!("a NaN reference at joint 2 gave {other:?}"),
+        }
     }
 }
