@@ -551,6 +551,12 @@ fn a_signal_in_the_middle_of_a_simulation_stops_it_within_100_steps() {
     eprintln!("{n} steps uninterrupted; signalled at step {}, stopped at {}", n / 2, row["steps"]);
     assert_eq!(row["status"], "interrupted");
     assert_eq!(row["steps"].as_u64(), Some(expected), "stopped at the first check from step {}", n / 2);
+    // The JSON keeps what a run that never ran has (0, null, no per-joint values), not the
+    // figures of the 6400 steps taken.
+    for name in ["max_tracking_error", "max_object_error", "replay_max", "replay_rms"] {
+        assert_eq!(row[name], 0.0, "{name}");
+    }
+    assert!(row["final_object_error"].is_null() && row["rms_tau_diff"].as_array().unwrap().is_empty());
     let mut csv = csv::Reader::from_path(out.join("report/sim_summary.csv")).unwrap();
     let head = csv.headers().unwrap().clone();
     let record = csv.records().next().unwrap().unwrap();
