@@ -668,6 +668,13 @@ mod tests {
     use crate::kinematics::frame_placement;
     use crate::planning::Scene;
 
+    /// The shipped scene `scenes/<name>.toml` and the paper's task 1.
+    fn scene_and_task1(name: &str) -> (Setup, Task) {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let scene = Scene::from_file(&dir.join(format!("scenes/{name}.toml"))).unwrap();
+        (Setup::new(scene, None).unwrap(), Task::from_file(&dir.join("tasks/task1.toml")).unwrap())
+    }
+
     /// While the hand holds the box by friction, the controller's model is the
     /// arm and fingers where the simulation has them plus the box where it is in
     /// the hand. Checked at the task's first step (the fingers closed on the box,
@@ -680,9 +687,7 @@ mod tests {
     /// fingers closed to nothing (coordinates 0) is 5.2e-4 off.
     #[test]
     fn the_held_box_and_the_closed_fingers_are_in_the_controllers_model() {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        let setup = Setup::new(Scene::from_file(&dir.join("scenes/paper_friction.toml")).unwrap(), None).unwrap();
-        let task = Task::from_file(&dir.join("tasks/task1.toml")).unwrap();
+        let (setup, task) = scene_and_task1("paper_friction");
         let grasp = &setup.scene.grasps[4];
         let opts = SimOptions::default();
         let refs = references(&setup, &task, grasp, opts.world.dt).unwrap();
@@ -740,9 +745,7 @@ mod tests {
     /// plain "largest error" would pass over it and the run go on as `ok`.
     #[test]
     fn a_nan_tracking_error_is_a_divergence_at_its_joint() {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        let setup = Setup::new(Scene::from_file(&dir.join("scenes/paper.toml")).unwrap(), None).unwrap();
-        let task = Task::from_file(&dir.join("tasks/task1.toml")).unwrap();
+        let (setup, task) = scene_and_task1("paper");
         let grasp = &setup.scene.grasps[3];
         let opts = SimOptions::default();
         let refs = references(&setup, &task, grasp, opts.world.dt).unwrap();
