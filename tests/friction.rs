@@ -132,6 +132,8 @@ fn pad_forces_balance_the_objects_momentum() {
     let m = s.scene.object.mass;
     let mut worst = 0.0f64;
     let steps: Vec<_> = r.log.iter().filter(|x| x.phase == move_phase).collect();
+    let patch = s.pad_patch(&s.scene.grasps[0]).expect("the pads touch the box");
+    let grasp_from_object = s.scene.grasps[0].object_from_grasp.inverse();
     assert!(steps.len() > 1000);
     for w in steps.windows(3) {
         // Central difference of the object's position: its acceleration at the middle step.
@@ -141,13 +143,46 @@ fn pad_forces_balance_the_objects_momentum() {
         let f: nalgebra::Vector3<f64> = grip.pads.iter().map(|p| p.force()).sum();
         let residual = (f + s.chain.gravity * m - a * m).norm();
         worst = worst.max(residual);
-        for p in &grip.pads {
+        // The grasp's closing axis (tool y) in the base frame: finger +y (pad 0) pushes
+        // the object along −y, finger −y along +y, each with the commanded squeeze.
+        let closing =
+            w[2].base_from_object.rotation * s.scene.grasps[0].object_from_grasp.rotation * nalgebra::Vector3::y();
+        for (p, sign) in grip.pads.iter().zip([-1.0, 1.0]) {
             assert_eq!(p.points, 4, "a box pad on a box face touches at its four corners");
             assert!((p.normal - 20.0).abs() < 0.2, "squeeze {} N", p.normal);
+            let along = sign * p.force().dot(&closing);
+            assert!((along - 20.0).abs() < 0.3, "pad force along the closing axis {along} N");
+            // Its centre of pressure, in the grasp's tool frame, lies on the box face the
+            // pad presses (y = ±width/2) inside the contact rectangle of the pad patch
+            // (2 mm: the slip in the hand and the contacts' penetration).
+            let c = grasp_from_object * (w[2].base_from_object.inverse() * nalgebra::Point3::from(p.point));
+            let off = c.coords - patch.centre;
+            assert!(
+                (off.y + sign * patch.width / 2.0).abs() < 2e-3
+                    && off.x.abs() <= patch.side_x / 2.0 + 2e-3
+                    && off.z.abs() <= patch.side_z / 2.0 + 2e-3,
+                "pad's centre of pressure at {off:?} from the patch centre (patch {patch:?})"
+            );
         }
     }
     // 2 % of the object's weight: the friction solver's convergence at 4 iterations.
     assert!(worst <= 0.02 * m * 9.81, "momentum residual {worst} N");
+    // A pad's contact points are the ones that push: over the whole run, the closing
+    // and the opening too, where a pad is near the object without pressing on it, a pad
+    // counts points exactly when its force on the object is not zero.
+    let (mut touching, mut near) = (0, 0);
+    for x in &r.log {
+        for p in x.grip.iter().flat_map(|g| &g.pads) {
+            let pushes = p.force().norm() > 0.0;
+            assert_eq!(p.points > 0, pushes, "t = {} s: {} points, force {:?} N", x.t, p.points, p.force());
+            if pushes {
+                touching += 1;
+            } else {
+                near += 1;
+            }
+        }
+    }
+    assert!(touching > 1000 && near > 0, "{touching} pad-steps touching, {near} not");
 }
 
 /// `scenes/paper_friction.toml`: the analytic prediction (grip margin ≥ 1
