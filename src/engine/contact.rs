@@ -35,6 +35,8 @@ pub fn penetration(a: &BoxShape, pose_a: &Pose, b: &BoxShape, pose_b: &Pose) -> 
 
 #[cfg(test)]
 mod tests {
+    use std::f64::consts::{FRAC_PI_4, SQRT_2};
+
     use nalgebra::{Rotation3, Translation3};
 
     use super::*;
@@ -59,14 +61,12 @@ mod tests {
         // A cube turned 45° about z pushes its edge into a's face: its reach along x is
         // the half-diagonal 0.25·√2, so at x = 0.5 + 0.25·√2 − 1 mm it is 1 mm deep.
         let c = BoxShape { half_extents: Vector3::new(0.25, 0.25, 0.25) };
-        let x = 0.5 + 0.25 * std::f64::consts::SQRT_2 - 1e-3;
-        let d = penetration(&a, &at(0.0, 0.0), &c, &at(x, std::f64::consts::FRAC_PI_4)).expect("the edge is in");
+        let x = 0.5 + 0.25 * SQRT_2 - 1e-3;
+        let d = penetration(&a, &at(0.0, 0.0), &c, &at(x, FRAC_PI_4)).expect("the edge is in");
         assert!((d - 1e-3).abs() < 1e-12, "edge depth {d}");
-        assert_eq!(penetration(&a, &at(0.0, 0.0), &c, &at(x + 2e-3, std::f64::consts::FRAC_PI_4)), None);
+        assert_eq!(penetration(&a, &at(0.0, 0.0), &c, &at(x + 2e-3, FRAC_PI_4)), None);
         // aabb_half of the turned cube: the half-diagonal along x and y.
-        let h = c.aabb_half(&at(x, std::f64::consts::FRAC_PI_4));
-        assert!(
-            (h - Vector3::new(0.25 * std::f64::consts::SQRT_2, 0.25 * std::f64::consts::SQRT_2, 0.25)).norm() < 1e-15
-        );
+        let h = c.aabb_half(&at(x, FRAC_PI_4));
+        assert!((h - Vector3::new(0.25 * SQRT_2, 0.25 * SQRT_2, 0.25)).norm() < 1e-15);
     }
 }
